@@ -1,0 +1,41 @@
+cmake_minimum_required(VERSION 3.25)
+project(thicken VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+
+option(THICKEN_BUILD_TESTS "Build the test suite" ON)
+option(THICKEN_BUILD_BENCH "Build the benchmarks in bench/" ON)
+option(THICKEN_WERROR "Treat warnings in the project's own code as errors" ON)
+
+# Every dependency comes from a Debian package (scripts/setup.sh installs them).
+find_package(SUNDIALS 6.4 REQUIRED COMPONENTS cvode)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(nanoflann REQUIRED)
+find_package(tomlplusplus REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(CLI11 REQUIRED)
+
+# Warnings for the project's own targets only (dependencies are included as SYSTEM).
+add_library(thicken_warnings INTERFACE)
+target_compile_options(thicken_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
+                                                  -Wno-sign-conversion)
+if(THICKEN_WERROR)
+  target_compile_options(thicken_warnings INTERFACE -Werror)
+endif()
+
+add_subdirectory(src)
+add_subdirectory(examples)
+
+if(THICKEN_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(THICKEN_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,1 @@
+# Small drivers built on the library, each with its scene files.

@@ -1,0 +1,41 @@
+#pragma once
+// The shared pair driver: loops over the neighbour pairs once, builds each pair's geometry, asks
+// every pair term for its force, applies Newton's third law, and accumulates the per-term virial
+// sum r_ij (x) F_ij (M7) and the contact statistics. Written once, for every pair law.
+#include <cstddef>
+#include <span>
+#include <vector>
+
+#include "thicken/core/lees_edwards_box.hpp"
+#include "thicken/core/vector.hpp"
+#include "thicken/neighbours/neighbour_list.hpp"
+#include "thicken/scene/particles.hpp"
+#include "thicken/terms/interaction_term.hpp"
+
+namespace thicken {
+
+struct Contributions {
+  std::vector<Vec3> force;   // non-hydrodynamic force on each particle, F*
+  std::vector<Vec3> torque;  // non-hydrodynamic torque on each particle, F* a
+  std::vector<Mat3>
+      virial;  // per pair term: sum over pairs of r_ij (x) F_ij (not symmetrised, not / V)
+  std::size_t contacts = 0;      // pairs with h < 0
+  double largest_overlap = 0.0;  // max over pairs of -h, 0 if none
+
+  void reset(std::size_t particles, std::size_t pair_terms);
+};
+
+struct PairInputs {
+  std::span<const Vec3> position;  // any image (wrapped or not): separations use the box
+  std::span<const double> radius;
+  std::span<const Species> species;
+  const LeesEdwardsBox* box = nullptr;
+  double strain = 0.0;
+};
+
+// Accumulates into out (call out.reset first). When want_virial is false the virial is skipped.
+void accumulate_pair_forces(std::span<const InteractionTerm* const> pair_terms,
+                            std::span<const NeighbourPair> pairs, const PairInputs& in,
+                            bool want_virial, Contributions& out);
+
+}  // namespace thicken

@@ -1,0 +1,22 @@
+#pragma once
+// How CVODE integrates the ODE system. Plain validated data (io/scene_file checks ranges).
+
+namespace thicken {
+
+// Linear multistep family: BDF (stiff; Newton iteration with matrix-free GMRES) or Adams-Moulton
+// (non-stiff; fixed-point iteration, no linear solve).
+enum class IntegrationMethod { bdf, adams };
+
+struct IntegratorSettings {
+  IntegrationMethod method = IntegrationMethod::bdf;
+  // Local error test per component i: |e_i| <= rtol * scale_i + atol, where scale_i is the
+  // component's natural size from the ODE system (the particle radius for a position), not |y_i|:
+  // unwrapped positions grow without bound under shear, their required accuracy does not.
+  double rtol = 1e-6;       // dimensionless, in (0, 1)
+  double atol = 1e-10;      // in the component's unit (a for positions), >= 0
+  long max_steps = 500000;  // CVODE steps allowed between two outputs, >= 1
+  int max_order = 0;        // 0: the method's maximum (5 for BDF, 12 for Adams); else 1..5 / 1..12
+  double max_step = 0.0;    // largest step in t*, 0 = unlimited
+};
+
+}  // namespace thicken

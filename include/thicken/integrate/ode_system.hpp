@@ -1,0 +1,33 @@
+#pragma once
+// The only thing an integrator sees: dy/dt = f(t, y), optional root functions g(t, y) for events,
+// and the natural size of each component for the error test. No physics here.
+#include <cstddef>
+#include <span>
+
+namespace thicken {
+
+class OdeSystem {
+ public:
+  virtual ~OdeSystem() = default;
+
+  virtual std::size_t dimension() const = 0;
+
+  // Writes f(t, y) into ydot. Pure: the result depends on (t, y) and the system's discrete state
+  // (changed only in on_roots), never on the history of calls. May throw.
+  virtual void rhs(double t, std::span<const double> y, std::span<double> ydot) = 0;
+
+  // Natural size of each component, used instead of |y_i| in the relative error test
+  // (IntegratorSettings::rtol). Default: 0 for all, meaning "use |y_i|" (CVODE's usual test).
+  virtual void component_scales(std::span<double> scale) const;
+
+  // Event functions: CVODE locates the zeros of g_k(t, y) between steps.
+  virtual std::size_t root_count() const { return 0; }
+  virtual void roots(double /*t*/, std::span<const double> /*y*/, std::span<double> /*g*/) {}
+  // Called at a located root; which[k] = +1 / -1 for g_k crossing upward / downward, 0 if not.
+  // May change y and the discrete state. Returns true if the integrator must restart (f jumps).
+  virtual bool on_roots(double /*t*/, std::span<double> /*y*/, std::span<const int> /*which*/) {
+    return false;
+  }
+};
+
+}  // namespace thicken

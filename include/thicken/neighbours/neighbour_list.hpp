@@ -1,0 +1,70 @@
+#pragma once
+// Verlet neighbour list over the periodic Lees-Edwards images (nanoflann k-d tree over the
+// particles plus ghost images near the faces; nanoflann knows nothing of periodicity).
+//
+// A pair (i, j), i < j, is listed when the centre distance of the nearest images is below
+// a_i + a_j + range(a_i, a_j) + skin, where range is the largest surface gap at which any term
+// acts. The list stays valid (a superset of the interacting pairs) while
+//   |gamma - gamma_build| * (largest listed centre distance) + 2 max_i |nonaffine displacement_i|
+// stays below the skin; needs_rebuild() checks exactly that.
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <span>
+#include <vector>
+
+#include "thicken/core/vector.hpp"
+#include "thicken/core/lees_edwards_box.hpp"
+
+namespace thicken {
+
+struct NeighbourPair {
+  std::uint32_t i;
+  std::uint32_t j;  // i < j
+  friend bool operator==(const NeighbourPair&, const NeighbourPair&) = default;
+  friend auto operator<=>(const NeighbourPair&, const NeighbourPair&) = default;
+};
+
+struct NeighbourSettings {
+  double skin = 1.0;  // extra centre distance listed beyond the interaction range, in a, > 0
+};
+
+// Largest surface gap h at which a pair of radii (a_i, a_j) interacts; 0 for contact only.
+using PairRange = std::function<double(double, double)>;
+
+class NeighbourList {
+ public:
+  NeighbourList(NeighbourSettings settings, PairRange range);
+
+  // Rebuilds from scratch. positions may be unwrapped (they are wrapped internally at strain).
+  // Throws InputError if the box is too small for the cutoff (minimum image not unique).
+  void build(std::span<const Vec3> positions, std::span<const double> radius,
+             const LeesEdwardsBox& box, double strain);
+
+  // True when the list may have missed a pair since the last build (see the header comment).
+  bool needs_rebuild(std::span<const Vec3> positions, double strain) const;
+
+  // Sorted by (i, j).
+  const std::vector<NeighbourPair>& pairs() const { return pairs_; }
+  std::size_t build_count() const { return builds_; }
+  const NeighbourSettings& settings() const { return settings_; }
+
+ private:
+  NeighbourSettings settings_;
+  PairRange range_;
+  std::vector<NeighbourPair> pairs_;
+  std::vector<Vec3> built_positions_;  // as given to build (unwrapped)
+  double built_strain_ = 0.0;
+  double largest_cutoff_ = 0.0;  // largest listed centre distance
+  double box_edge_ = 0.0;
+  std::size_t builds_ = 0;
+};
+
+// O(N^2) reference: every pair whose nearest-image centre distance is below
+// a_i + a_j + range(a_i, a_j) + skin, sorted. The test oracle for NeighbourList.
+std::vector<NeighbourPair> brute_force_pairs(std::span<const Vec3> positions,
+                                             std::span<const double> radius,
+                                             const LeesEdwardsBox& box, double strain,
+                                             const PairRange& range, double skin);
+
+}  // namespace thicken

@@ -1,0 +1,35 @@
+#pragma once
+// The particles of a scene: species, radius and position (model M2).
+#include <cstddef>
+#include <cstdint>
+#include <string_view>
+#include <vector>
+
+#include "thicken/core/vector.hpp"
+
+namespace thicken {
+
+// The paper's labels: 1 = large (radius a1), 2 = small (radius a2 = 1).
+enum class Species : std::uint8_t { large = 1, small = 2 };
+
+inline constexpr int species_label(Species s) {
+  return static_cast<int>(s);
+}
+
+// Structure of arrays; all three have the same length.
+struct Particles {
+  std::vector<Vec3> position;  // centre, in a (wrapped into the box or not: see LeesEdwardsBox)
+  std::vector<double> radius;  // in a, > 0
+  std::vector<Species> species;
+
+  std::size_t size() const { return radius.size(); }
+  void add(const Vec3& r, double a, Species s) {
+    position.push_back(r);
+    radius.push_back(a);
+    species.push_back(s);
+  }
+  double largest_radius() const;
+  double total_volume() const;  // sum of 4/3 pi a^3
+};
+
+}  // namespace thicken

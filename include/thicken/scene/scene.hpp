@@ -1,0 +1,53 @@
+#pragma once
+// What to simulate (model M1-M2, M5): the particles, the box, the control and the interaction
+// terms. Plain validated data; the dynamics layer turns it into forces.
+#include <cstdint>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "thicken/scene/configuration.hpp"
+
+namespace thicken {
+
+// A bidisperse (or monodisperse) configuration made by scene/initial_configuration.
+struct GeneratedParticles {
+  int count = 500;                  // N, >= 1
+  double volume_fraction = 0.53;    // phi, in (0, 0.74)
+  double size_ratio = 0.25;         // alpha = d2/d1, in (0, 1]; small radius is 1
+  double small_fraction = 0.2;      // xi = V2/(V1+V2), in [0, 1]
+  std::uint64_t seed = 1;           // RNG seed
+  double overlap_tolerance = 1e-4;  // largest overlap left by the relaxation, in a
+};
+
+// A configuration read from a file written by `thicken run` (final.xyz or a trajectory frame).
+struct ParticlesFromFile {
+  std::string path;  // relative paths are relative to the scene file
+};
+
+using ParticleSource = std::variant<GeneratedParticles, ParticlesFromFile>;
+
+// Shear-rate control (M8): gamma_dot fixed, in 1/t*.
+struct RateControl {
+  double shear_rate = 1.0;
+};
+
+using Control = std::variant<RateControl>;
+
+// Stokes drag on each sphere (M3): 6 pi eta0 a (force) and 8 pi eta0 a^3 (torque). No parameters.
+struct StokesDragParams {};
+
+// Frictionless normal contact spring (M5): F_n = k_n * overlap for h < 0.
+struct ContactSpringParams {
+  double normal_stiffness = 1e4;  // k_n in F*/a, > 0; the same for every pair
+};
+
+using TermParams = std::variant<StokesDragParams, ContactSpringParams>;
+
+struct Scene {
+  ParticleSource particles = GeneratedParticles{};
+  Control control = RateControl{};
+  std::vector<TermParams> terms = {StokesDragParams{}, ContactSpringParams{}};
+};
+
+}  // namespace thicken

@@ -1,0 +1,34 @@
+// The `thicken` command. Subcommands: run.
+#include <CLI/CLI.hpp>
+
+#include <unistd.h>
+#include <cstdio>
+#include <iostream>
+
+#include "run_command.hpp"
+#include "thicken/core/error.hpp"
+#include "thicken/core/version.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"thicken: shear rheology of dense non-Brownian suspensions"};
+  app.set_version_flag("--version", std::string(thicken::version()));
+  app.require_subcommand(1);
+  thicken::cli::RunArguments run_args;
+  CLI::App* run = thicken::cli::add_run_command(app, run_args);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
+  }
+  try {
+    if (run->parsed()) return thicken::cli::run_command(run_args);
+  } catch (const thicken::InputError& e) {
+    std::cerr << "thicken: error: " << e.what() << '\n';
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "thicken: failed: " << e.what() << '\n';
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,19 @@
+#pragma once
+// `thicken run [SCENE.toml] [--out DIR] [--force]`.
+#include <CLI/CLI.hpp>
+
+#include <string>
+
+namespace thicken::cli {
+
+struct RunArguments {
+  std::string scene;  // empty: the embedded default scene
+  std::string out = "thicken-run";
+  bool force = false;
+  bool quiet = false;
+};
+
+CLI::App* add_run_command(CLI::App& app, RunArguments& args);
+int run_command(const RunArguments& args);  // exit code
+
+}  // namespace thicken::cli

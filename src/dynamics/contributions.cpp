@@ -1,0 +1,53 @@
+#include "thicken/dynamics/contributions.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace thicken {
+
+void Contributions::reset(std::size_t particles, std::size_t pair_terms) {
+  force.assign(particles, Vec3::Zero());
+  torque.assign(particles, Vec3::Zero());
+  virial.assign(pair_terms, Mat3::Zero());
+  contacts = 0;
+  largest_overlap = 0.0;
+}
+
+void accumulate_pair_forces(std::span<const InteractionTerm* const> pair_terms,
+                            std::span<const NeighbourPair> pairs, const PairInputs& in,
+                            bool want_virial, Contributions& out) {
+  PairGeometry g;
+  for (const NeighbourPair& p : pairs) {
+    g.i = p.i;
+    g.j = p.j;
+    g.radius_i = in.radius[p.i];
+    g.radius_j = in.radius[p.j];
+    g.separation = in.box->separation(in.position[p.i], in.position[p.j], in.strain);
+    g.distance = g.separation.norm();
+    g.gap = g.distance - (g.radius_i + g.radius_j);
+    bool acted_on = false;
+    for (const InteractionTerm* term : pair_terms)
+      acted_on = acted_on || g.gap < term->range(g.radius_i, g.radius_j);
+    if (!acted_on) continue;
+    g.normal = g.separation / g.distance;
+    g.species_i = in.species[p.i];
+    g.species_j = in.species[p.j];
+    if (g.gap < 0.0) {
+      ++out.contacts;
+      out.largest_overlap = std::max(out.largest_overlap, -g.gap);
+    }
+    for (std::size_t k = 0; k < pair_terms.size(); ++k) {
+      if (!(g.gap < pair_terms[k]->range(g.radius_i, g.radius_j))) continue;
+      PairForce f;
+      pair_terms[k]->add_pair_force(g, f);
+      out.force[p.i] += f.force_on_i;
+      out.force[p.j] -= f.force_on_i;  // third law
+      out.torque[p.i] += f.torque_on_i;
+      out.torque[p.j] += f.torque_on_j;
+      // M7: r_ij (x) F_ij with r_ij = r_j - r_i and F_ij the force on i from j.
+      if (want_virial) out.virial[k].noalias() += g.separation * f.force_on_i.transpose();
+    }
+  }
+}
+
+}  // namespace thicken

@@ -1,0 +1,245 @@
+#include "thicken/integrate/cvode_integrator.hpp"
+
+#include <cvode/cvode.h>
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_context.h>
+#include <sunlinsol/sunlinsol_spgmr.h>
+#include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <exception>
+#include <string>
+
+#include "thicken/core/error.hpp"
+
+namespace thicken {
+namespace {
+
+std::string flag_name(int flag) {
+  char* name = CVodeGetReturnFlagName(flag);  // malloc'ed by CVODE
+  std::string s = name ? name : "";
+  std::free(name);
+  return s;
+}
+
+void check(int flag, const char* call) {
+  if (flag < 0) throw SolverError(call, flag, flag_name(flag));
+}
+
+template <class T>
+T* check_ptr(T* p, const char* call) {
+  if (!p) throw SolverError(call, 0, "returned NULL (out of memory?)");
+  return p;
+}
+
+std::span<double> view(N_Vector v) {
+  return {N_VGetArrayPointer(v), static_cast<std::size_t>(N_VGetLength(v))};
+}
+
+}  // namespace
+
+// RAII owner of every SUNDIALS object, destroyed in reverse order of creation.
+struct CvodeIntegrator::Handles {
+  SUNContext ctx = nullptr;
+  N_Vector y = nullptr;
+  void* mem = nullptr;
+  SUNLinearSolver ls = nullptr;
+  SUNNonlinearSolver nls = nullptr;
+  std::exception_ptr pending;  // exception thrown inside a callback, rethrown after CVode returns
+  std::string last_message;    // CVODE's own account of its last error, for SolverError
+
+  ~Handles() {
+    if (mem) CVodeFree(&mem);
+    if (nls) SUNNonlinSolFree(nls);
+    if (ls) SUNLinSolFree(ls);
+    if (y) N_VDestroy(y);
+    if (ctx) SUNContext_Free(&ctx);
+  }
+};
+
+// C callbacks: never let a C++ exception cross SUNDIALS; store it and return an unrecoverable
+// failure instead.
+struct CvodeCallbacks {
+  // CVODE's messages go into the SolverError instead of stderr.
+  static void error_message(int, const char*, const char* function, char* msg, void* data) {
+    auto* handles = static_cast<CvodeIntegrator::Handles*>(data);
+    handles->last_message = std::string(function) + ": " + msg;
+  }
+  static int rhs(double t, N_Vector y, N_Vector ydot, void* data) {
+    auto* self = static_cast<CvodeIntegrator*>(data);
+    try {
+      self->system_.rhs(t, view(y), view(ydot));
+      return 0;
+    } catch (...) {
+      self->h_->pending = std::current_exception();
+      return -1;
+    }
+  }
+  static int weights(N_Vector y, N_Vector w, void* data) {
+    auto* self = static_cast<CvodeIntegrator*>(data);
+    const auto yv = view(y);
+    auto wv = view(w);
+    const double rtol = self->settings_.rtol;
+    const double atol = self->settings_.atol;
+    for (std::size_t i = 0; i < yv.size(); ++i) {
+      const double scale = self->scale_[i] > 0.0 ? self->scale_[i] : std::abs(yv[i]);
+      const double tol = rtol * scale + atol;
+      if (!(tol > 0.0)) return -1;
+      wv[i] = 1.0 / tol;
+    }
+    return 0;
+  }
+  static int roots(double t, N_Vector y, double* g, void* data) {
+    auto* self = static_cast<CvodeIntegrator*>(data);
+    try {
+      self->system_.roots(t, view(y), {g, self->system_.root_count()});
+      return 0;
+    } catch (...) {
+      self->h_->pending = std::current_exception();
+      return -1;
+    }
+  }
+};
+
+CvodeIntegrator::CvodeIntegrator(OdeSystem& system, const IntegratorSettings& settings, double t0,
+                                 std::span<const double> y0)
+    : h_(std::make_unique<Handles>()),
+      system_(system),
+      settings_(settings),
+      y_(y0.begin(), y0.end()),
+      scale_(system.dimension(), 0.0),
+      t_(t0) {
+  const auto n = static_cast<sunindextype>(system.dimension());
+  if (y0.size() != system.dimension())
+    throw Error("CvodeIntegrator: initial state has " + std::to_string(y0.size()) +
+                " entries, the system " + std::to_string(system.dimension()));
+  system_.component_scales(scale_);
+
+  check(SUNContext_Create(nullptr, &h_->ctx), "SUNContext_Create");
+  h_->y = check_ptr(N_VNew_Serial(n, h_->ctx), "N_VNew_Serial");
+  std::copy(y_.begin(), y_.end(), N_VGetArrayPointer(h_->y));
+
+  const bool bdf = settings.method == IntegrationMethod::bdf;
+  h_->mem = check_ptr(CVodeCreate(bdf ? CV_BDF : CV_ADAMS, h_->ctx), "CVodeCreate");
+  check(CVodeInit(h_->mem, &CvodeCallbacks::rhs, t0, h_->y), "CVodeInit");
+  check(CVodeSetUserData(h_->mem, this), "CVodeSetUserData");
+  check(CVodeSetErrHandlerFn(h_->mem, &CvodeCallbacks::error_message, h_.get()),
+        "CVodeSetErrHandlerFn");
+  check(CVodeWFtolerances(h_->mem, &CvodeCallbacks::weights), "CVodeWFtolerances");
+  check(CVodeSetMaxNumSteps(h_->mem, settings.max_steps), "CVodeSetMaxNumSteps");
+  if (settings.max_order > 0) check(CVodeSetMaxOrd(h_->mem, settings.max_order), "CVodeSetMaxOrd");
+  if (settings.max_step > 0.0)
+    check(CVodeSetMaxStep(h_->mem, settings.max_step), "CVodeSetMaxStep");
+
+  if (bdf) {
+    // Newton iteration (CVODE's default nonlinear solver) with matrix-free GMRES: J v by
+    // difference quotients of f, one right-hand side per Krylov iteration.
+    h_->ls = check_ptr(SUNLinSol_SPGMR(h_->y, SUN_PREC_NONE, 0, h_->ctx), "SUNLinSol_SPGMR");
+    check(CVodeSetLinearSolver(h_->mem, h_->ls, nullptr), "CVodeSetLinearSolver");
+  } else {
+    // Adams for non-stiff problems: fixed-point (functional) iteration, no linear solve.
+    h_->nls = check_ptr(SUNNonlinSol_FixedPoint(h_->y, 0, h_->ctx), "SUNNonlinSol_FixedPoint");
+    check(CVodeSetNonlinearSolver(h_->mem, h_->nls), "CVodeSetNonlinearSolver");
+  }
+  const auto roots = static_cast<int>(system.root_count());
+  if (roots > 0) {
+    check(CVodeRootInit(h_->mem, roots, &CvodeCallbacks::roots), "CVodeRootInit");
+    root_info_.resize(static_cast<std::size_t>(roots));
+  }
+}
+
+CvodeIntegrator::~CvodeIntegrator() = default;
+
+CvodeIntegrator::StepResult CvodeIntegrator::step(double t_stop) {
+  if (++steps_since_stop_ > settings_.max_steps)
+    throw SolverError("CVode", CV_TOO_MUCH_WORK,
+                      "more than integrator.max_steps = " + std::to_string(settings_.max_steps) +
+                          " steps before t = " + std::to_string(t_stop) + " (reached t = " +
+                          std::to_string(t_) + "); loosen rtol or raise max_steps");
+  check(CVodeSetStopTime(h_->mem, t_stop), "CVodeSetStopTime");
+  double t_reached = t_;
+  const int flag = CVode(h_->mem, t_stop, h_->y, &t_reached, CV_ONE_STEP);
+  if (h_->pending) {
+    auto e = h_->pending;
+    h_->pending = nullptr;
+    std::rethrow_exception(e);
+  }
+  if (flag < 0) throw SolverError("CVode", flag, flag_name(flag) + ": " + h_->last_message);
+  t_ = t_reached;
+  const auto yv = view(h_->y);
+  std::copy(yv.begin(), yv.end(), y_.begin());
+  if (flag == CV_ROOT_RETURN) {
+    check(CVodeGetRootInfo(h_->mem, root_info_.data()), "CVodeGetRootInfo");
+    if (system_.on_roots(t_, y_, root_info_)) restart(t_, y_);
+    return StepResult::root;
+  }
+  if (flag == CV_TSTOP_RETURN || t_ >= t_stop) {
+    steps_since_stop_ = 0;
+    return StepResult::reached;
+  }
+  return StepResult::step;
+}
+
+void CvodeIntegrator::advance_to(double t_stop) {
+  while (t_ < t_stop) {
+    if (step(t_stop) == StepResult::reached) break;
+  }
+}
+
+void CvodeIntegrator::interpolate(double t, std::span<double> y) const {
+  N_Vector out = check_ptr(N_VMake_Serial(static_cast<sunindextype>(y.size()), y.data(), h_->ctx),
+                           "N_VMake_Serial");
+  const int flag = CVodeGetDky(h_->mem, t, 0, out);
+  N_VDestroy(out);
+  check(flag, "CVodeGetDky");
+}
+
+void CvodeIntegrator::restart(double t, std::span<const double> y) {
+  before_restart_ = statistics();
+  ++before_restart_.restarts;
+  double h_last = 0.0;
+  check(CVodeGetLastStep(h_->mem, &h_last), "CVodeGetLastStep");
+  std::copy(y.begin(), y.end(), N_VGetArrayPointer(h_->y));
+  std::copy(y.begin(), y.end(), y_.begin());
+  t_ = t;
+  check(CVodeReInit(h_->mem, t, h_->y), "CVodeReInit");
+  // A first-step guess persists across CVodeReInit; the last step makes the restart cheap.
+  if (h_last > 0.0) check(CVodeSetInitStep(h_->mem, h_last), "CVodeSetInitStep");
+}
+
+IntegratorStatistics CvodeIntegrator::statistics() const {
+  IntegratorStatistics s = before_restart_;
+  long v = 0;
+  check(CVodeGetNumSteps(h_->mem, &v), "CVodeGetNumSteps");
+  s.steps += v;
+  check(CVodeGetNumRhsEvals(h_->mem, &v), "CVodeGetNumRhsEvals");
+  s.rhs_evals += v;
+  check(CVodeGetNumErrTestFails(h_->mem, &v), "CVodeGetNumErrTestFails");
+  s.error_test_failures += v;
+  check(CVodeGetNumNonlinSolvIters(h_->mem, &v), "CVodeGetNumNonlinSolvIters");
+  s.nonlinear_iterations += v;
+  check(CVodeGetNumNonlinSolvConvFails(h_->mem, &v), "CVodeGetNumNonlinSolvConvFails");
+  s.nonlinear_failures += v;
+  if (h_->ls) {
+    check(CVodeGetNumLinRhsEvals(h_->mem, &v), "CVodeGetNumLinRhsEvals");
+    s.linear_rhs_evals += v;
+    s.rhs_evals += v;
+    check(CVodeGetNumLinIters(h_->mem, &v), "CVodeGetNumLinIters");
+    s.linear_iterations += v;
+  }
+  if (!root_info_.empty()) {
+    check(CVodeGetNumGEvals(h_->mem, &v), "CVodeGetNumGEvals");
+    s.root_evals += v;
+  }
+  return s;
+}
+
+double CvodeIntegrator::last_step() const {
+  double h = 0.0;
+  check(CVodeGetLastStep(h_->mem, &h), "CVodeGetLastStep");
+  return h;
+}
+
+}  // namespace thicken

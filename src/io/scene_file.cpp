@@ -1,0 +1,578 @@
+#include "thicken/io/scene_file.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cassert>
+#include <charconv>
+#include <cmath>
+#include <cstdint>
+#include <fstream>
+#include <functional>
+#include <limits>
+#include <optional>
+#include <sstream>
+#include <system_error>
+#include <type_traits>
+#include <utility>
+#include <vector>
+
+#include <toml++/toml.h>
+
+#include "thicken/core/error.hpp"
+
+namespace thicken {
+namespace {
+
+// ---------------------------------------------------------------------------------------------
+// Rules: what a value may be, with the words an error message uses for it.
+
+template <class T>
+struct Rule {
+  std::function<bool(const T&)> accepts;
+  std::string allowed;  // e.g. "a number in (0, 0.74)"
+};
+
+constexpr double infinity = std::numeric_limits<double>::infinity();
+
+struct Interval {
+  double lo = -infinity;
+  double hi = infinity;
+  bool lo_closed = false;
+  bool hi_closed = false;
+
+  bool contains(double x) const {
+    return (lo_closed ? x >= lo : x > lo) && (hi_closed ? x <= hi : x < hi);
+  }
+};
+
+Interval above(double lo) {
+  return {lo, infinity, false, false};
+}
+Interval at_least(double lo) {
+  return {lo, infinity, true, false};
+}
+Interval open(double lo, double hi) {
+  return {lo, hi, false, false};
+}
+Interval closed(double lo, double hi) {
+  return {lo, hi, true, true};
+}
+Interval open_closed(double lo, double hi) {
+  return {lo, hi, false, true};
+}
+Interval closed_open(double lo, double hi) {
+  return {lo, hi, true, false};
+}
+
+// Shortest text that reads back to x: 0.74, not 0.740000.
+std::string format_number(double x) {
+  std::array<char, 32> buffer{};
+  const auto result = std::to_chars(buffer.data(), buffer.data() + buffer.size(), x);
+  return std::string(buffer.data(), result.ptr);
+}
+
+std::string describe(const Interval& i) {
+  if (i.hi == infinity) return (i.lo_closed ? ">= " : "> ") + format_number(i.lo);
+  return std::string("in ") + (i.lo_closed ? "[" : "(") + format_number(i.lo) + ", " +
+         format_number(i.hi) + (i.hi_closed ? "]" : ")");
+}
+
+Rule<double> number(Interval i) {
+  // An open upper end would let inf through: say "finite" where the bound does not.
+  return {[i](double x) { return std::isfinite(x) && i.contains(x); },
+          std::string(i.hi == infinity ? "a finite number " : "a number ") + describe(i)};
+}
+
+Rule<std::int64_t> integer(Interval i) {
+  return {[i](std::int64_t x) { return i.contains(static_cast<double>(x)); },
+          "an integer " + describe(i)};
+}
+
+std::string in_quotes(std::string_view s) {
+  return nlohmann::json(std::string(s)).dump();
+}
+
+std::string joined(const std::vector<std::string_view>& items, std::string_view separator,
+                   bool quote = false) {
+  std::string out;
+  for (const auto& item : items) {
+    if (!out.empty()) out += separator;
+    out += quote ? in_quotes(item) : std::string(item);
+  }
+  return out;
+}
+
+Rule<std::string> one_of(std::vector<std::string_view> choices) {
+  std::string allowed =
+      choices.size() == 1 ? in_quotes(choices.front()) : "one of " + joined(choices, ", ", true);
+  return {[choices](const std::string& s) {
+            for (const auto& c : choices)
+              if (s == c) return true;
+            return false;
+          },
+          std::move(allowed)};
+}
+
+Rule<std::string> non_empty_path() {
+  return {[](const std::string& s) { return !s.empty(); }, "a non-empty path (a string)"};
+}
+
+// ---------------------------------------------------------------------------------------------
+// Reading values out of toml++ nodes.
+
+// The TOML type a C++ field is read from: integers as int64 (then narrowed), floats and strings
+// as themselves.
+template <class T>
+using Stored = std::conditional_t<std::is_integral_v<T>, std::int64_t, T>;
+
+template <class S>
+std::optional<S> read(const toml::node& node) {
+  if constexpr (std::is_same_v<S, double>) {
+    // A float key accepts a TOML integer: `strain = 2` means 2.0.
+    if (const auto* f = node.as_floating_point()) return f->get();
+    if (const auto* n = node.as_integer()) return static_cast<double>(n->get());
+    return std::nullopt;
+  } else if constexpr (std::is_same_v<S, std::int64_t>) {
+    if (const auto* n = node.as_integer()) return n->get();
+    return std::nullopt;
+  } else {
+    static_assert(std::is_same_v<S, std::string>);
+    if (const auto* s = node.as_string()) return s->get();
+    return std::nullopt;
+  }
+}
+
+std::string type_name(const toml::node& node) {
+  switch (node.type()) {
+    case toml::node_type::table:
+      return "a table";
+    case toml::node_type::array:
+      return "an array";
+    case toml::node_type::string:
+      return "a string";
+    case toml::node_type::integer:
+      return "an integer";
+    case toml::node_type::floating_point:
+      return "a floating-point number";
+    case toml::node_type::boolean:
+      return "a boolean";
+    case toml::node_type::date:
+      return "a date";
+    case toml::node_type::time:
+      return "a time";
+    case toml::node_type::date_time:
+      return "a date-time";
+    case toml::node_type::none:
+      break;
+  }
+  return "nothing";
+}
+
+// Byte offset of a 1-based column, counted in code points as toml++ counts them.
+std::size_t byte_of_column(std::string_view line, std::size_t column) {
+  std::size_t byte = 0;
+  for (std::size_t c = 1; c < column && byte < line.size(); ++c) {
+    ++byte;
+    while (byte < line.size() && (static_cast<unsigned char>(line[byte]) & 0xC0u) == 0x80u) ++byte;
+  }
+  return byte;
+}
+
+std::string_view line_of(std::string_view text, std::size_t number) {
+  std::size_t begin = 0;
+  for (std::size_t n = 1; n < number; ++n) {
+    begin = text.find('\n', begin);
+    if (begin == std::string_view::npos) return {};
+    ++begin;
+  }
+  return text.substr(begin, text.find('\n', begin) - begin);
+}
+
+// A value as the user wrote it (1e4, not 10000.0), cut out of the text through toml++'s source
+// region; toml++'s own formatting when the value spans lines.
+std::string as_written(std::string_view text, const toml::node& node) {
+  if (node.is_table()) return "(a table)";
+  const toml::source_region& region = node.source();
+  if (region.begin.line > 0 && region.begin.line == region.end.line) {
+    const std::string_view line = line_of(text, region.begin.line);
+    const std::size_t first = byte_of_column(line, region.begin.column);
+    const std::size_t last = byte_of_column(line, region.end.column);
+    if (first < last) return std::string(line.substr(first, last - first));
+  }
+  std::ostringstream out;
+  node.visit([&out](const auto& value) { out << value; });
+  return out.str();
+}
+
+// TOML's dotted-key syntax: bare keys as they are, anything else quoted.
+std::string dotted(std::string_view path, std::string_view key) {
+  const bool bare = !key.empty() && key.find_first_not_of(
+                                        "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz"
+                                        "0123456789_-") == std::string_view::npos;
+  const std::string k = bare ? std::string(key) : in_quotes(key);
+  return path.empty() ? k : std::string(path) + "." + k;
+}
+
+// ---------------------------------------------------------------------------------------------
+// One TOML table of the scene: refuses keys it does not know on construction, then hands out
+// checked values. Every error names the dotted key, the value as written and what is allowed,
+// followed by where it is (origin and line).
+
+struct Source {
+  std::string_view text;
+  std::string_view origin;
+};
+
+class TableReader {
+ public:
+  // noun says what the keys of this table are ("key", "table", "term") in the unknown-key error.
+  TableReader(const Source& source, const toml::table& table, std::string path,
+              std::vector<std::string_view> known, std::string_view noun = "key")
+      : source_(source), table_(table), path_(std::move(path)), known_(std::move(known)) {
+    for (const auto& [key, node] : table_) {
+      if (is_known(key.str())) continue;
+      const std::string here = path_.empty() ? "the scene file" : "[" + path_ + "]";
+      const std::string allowed = known_.empty() ? "nothing: " + here + " takes no keys"
+                                                 : "one of the " + std::string(noun) + "s of " +
+                                                       here + ": " + joined(known_, ", ");
+      refuse(key.str(), as_written(source_.text, node), allowed);
+    }
+  }
+
+  const std::string& path() const { return path_; }
+  bool has(std::string_view key) const { return node(key) != nullptr; }
+
+  // The value of key checked against rule, or fallback when the key is absent (nullopt: required).
+  template <class T>
+  T get(std::string_view key, const Rule<Stored<T>>& rule,
+        std::optional<T> fallback = std::nullopt) const {
+    const toml::node* found = node(key);
+    if (found == nullptr) {
+      if (fallback) return *fallback;
+      refuse(key, "(missing)", rule.allowed);
+    }
+    const std::optional<Stored<T>> value = read<Stored<T>>(*found);
+    if (!value) refuse(key, wrong_type(*found), rule.allowed);
+    if (!rule.accepts(*value)) refuse(key, as_written(source_.text, *found), rule.allowed);
+    if constexpr (std::is_integral_v<T>) {
+      if (!std::in_range<T>(*value))
+        refuse(key, as_written(source_.text, *found),
+               rule.allowed + ", at most " + std::to_string(std::numeric_limits<T>::max()));
+      return static_cast<T>(*value);
+    } else {
+      return *value;
+    }
+  }
+
+  // A sub-table and the keys it may hold; nullopt when absent.
+  std::optional<TableReader> table(std::string_view key, std::vector<std::string_view> known,
+                                   std::string_view noun = "key") const {
+    const toml::node* found = node(key);
+    if (found == nullptr) return std::nullopt;
+    const toml::table* sub = found->as_table();
+    if (sub == nullptr) refuse(key, wrong_type(*found), "a table");
+    return TableReader(source_, *sub, dotted(path_, key), std::move(known), noun);
+  }
+
+  // As table(), but absence is an error; allowed says what is expected there.
+  TableReader required_table(std::string_view key, std::vector<std::string_view> known,
+                             std::string_view allowed, std::string_view noun = "key") const {
+    auto sub = table(key, std::move(known), noun);
+    if (!sub) refuse(key, "(missing)", std::string(allowed));
+    return std::move(*sub);
+  }
+
+  // Throws the InputError for key; the place is the key's line, or for a missing key the line of
+  // this table's header.
+  [[noreturn]] void refuse(std::string_view key, std::string value,
+                           const std::string& allowed) const {
+    const toml::node* found = table_.get(key);
+    const toml::source_position where = found != nullptr ? found->source().begin : own_position();
+    std::string place = " (" + std::string(source_.origin);
+    if (where.line > 0) place += ", line " + std::to_string(where.line);
+    throw InputError(dotted(path_, key), std::move(value), allowed + place + ")");
+  }
+
+  std::string written(std::string_view key) const {
+    const toml::node* found = node(key);
+    return found == nullptr ? "(missing)" : as_written(source_.text, *found);
+  }
+
+ private:
+  bool is_known(std::string_view key) const {
+    for (const auto& k : known_)
+      if (k == key) return true;
+    return false;
+  }
+
+  const toml::node* node(std::string_view key) const {
+    assert(is_known(key) && "every key read must be listed as known");
+    return table_.get(key);
+  }
+
+  std::string wrong_type(const toml::node& found) const {
+    if (found.is_table()) return "(a table)";
+    return as_written(source_.text, found) + " (" + type_name(found) + ")";
+  }
+
+  // Where a key missing from this table should have been: the table's header. The root table has
+  // no header, so no line is given for it.
+  toml::source_position own_position() const {
+    return path_.empty() ? toml::source_position{} : table_.source().begin;
+  }
+
+  Source source_;
+  const toml::table& table_;
+  std::string path_;
+  std::vector<std::string_view> known_;
+};
+
+// ---------------------------------------------------------------------------------------------
+// The names the file uses, shared by the parser and to_json.
+
+constexpr std::string_view stokes_drag_name = "stokes_drag";
+constexpr std::string_view contact_spring_name = "contact_spring";
+constexpr std::string_view rate_mode_name = "rate";
+
+constexpr std::array<std::pair<std::string_view, IntegrationMethod>, 2> method_names = {{
+    {"bdf", IntegrationMethod::bdf},
+    {"adams", IntegrationMethod::adams},
+}};
+
+std::string_view method_name(IntegrationMethod method) {
+  for (const auto& [name, m] : method_names)
+    if (m == method) return name;
+  return "unknown";
+}
+
+// CVODE's largest order per method.
+int max_order_of(IntegrationMethod method) {
+  return method == IntegrationMethod::bdf ? 5 : 12;
+}
+
+// ---------------------------------------------------------------------------------------------
+// The tables of a scene file.
+
+// Each parse_* reads one table of the scene file (top is the root table).
+
+ParticleSource parse_particles(const TableReader& top,
+                               const std::filesystem::path& base_directory) {
+  const std::vector<std::string_view> generator_keys = {
+      "count", "volume_fraction", "size_ratio", "small_fraction", "seed", "overlap_tolerance"};
+  std::vector<std::string_view> known = generator_keys;
+  known.push_back("file");
+  const TableReader t = top.required_table(
+      "particles", known, "a table [particles] with count and volume_fraction, or file");
+  if (t.has("file")) {
+    for (const auto& key : generator_keys) {
+      if (!t.has(key)) continue;
+      t.refuse("file", t.written("file"),
+               "either file or the generator keys (" + joined(generator_keys, ", ") +
+                   "), not both; " + dotted(t.path(), key) + " is set too");
+    }
+    std::filesystem::path path = t.get<std::string>("file", non_empty_path());
+    if (path.is_relative() && !base_directory.empty()) path = base_directory / path;
+    return ParticlesFromFile{path.string()};
+  }
+  const GeneratedParticles defaults;
+  GeneratedParticles p;
+  p.count = t.get<int>("count", integer(at_least(1)));
+  p.volume_fraction = t.get<double>("volume_fraction", number(open(0.0, 0.74)));
+  p.size_ratio = t.get<double>("size_ratio", number(open_closed(0.0, 1.0)), defaults.size_ratio);
+  p.small_fraction =
+      t.get<double>("small_fraction", number(closed(0.0, 1.0)), defaults.small_fraction);
+  p.seed = t.get<std::uint64_t>("seed", integer(at_least(0)), defaults.seed);
+  p.overlap_tolerance =
+      t.get<double>("overlap_tolerance", number(above(0.0)), defaults.overlap_tolerance);
+  return p;
+}
+
+Control parse_control(const TableReader& top) {
+  const TableReader t =
+      top.required_table("control", {"mode", "shear_rate"}, "a table [control] with mode");
+  // Only rate control exists so far; stress control (M8) will add a mode and its keys here.
+  Rule<std::string> mode = one_of({rate_mode_name});
+  mode.allowed += " (stress control is not available yet)";
+  t.get<std::string>("mode", mode);
+  return RateControl{t.get<double>("shear_rate", number(above(0.0)))};
+}
+
+std::vector<TermParams> parse_terms(const TableReader& top, const Source& source) {
+  const std::vector<std::string_view> names = {stokes_drag_name, contact_spring_name};
+  // A missing [terms] is reported as a missing [terms.stokes_drag], the table actually needed.
+  const toml::table no_terms;
+  const auto present = top.table("terms", names, "term");
+  const TableReader t = present ? *present : TableReader(source, no_terms, "terms", names, "term");
+  std::vector<TermParams> terms;
+  // Drag first: it is the resistance every force balance needs.
+  t.required_table(stokes_drag_name, {},
+                   "an empty table [terms.stokes_drag]: without Stokes drag the force balance "
+                   "has no resistance");
+  terms.emplace_back(StokesDragParams{});
+  if (const auto spring = t.table(contact_spring_name, {"normal_stiffness"})) {
+    const ContactSpringParams defaults;
+    terms.emplace_back(ContactSpringParams{
+        spring->get<double>("normal_stiffness", number(above(0.0)), defaults.normal_stiffness)});
+  }
+  return terms;
+}
+
+NeighbourSettings parse_neighbours(const TableReader& top) {
+  const auto t = top.table("neighbours", {"skin"});
+  NeighbourSettings settings;
+  if (t) settings.skin = t->get<double>("skin", number(above(0.0)), settings.skin);
+  return settings;
+}
+
+IntegratorSettings parse_integrator(const TableReader& top) {
+  const auto t =
+      top.table("integrator", {"method", "rtol", "atol", "max_steps", "max_order", "max_step"});
+  IntegratorSettings s;
+  if (!t) return s;
+  std::vector<std::string_view> names;
+  for (const auto& [name, m] : method_names) names.push_back(name);
+  const std::string method =
+      t->get<std::string>("method", one_of(names), std::string(method_name(s.method)));
+  for (const auto& [name, m] : method_names)
+    if (name == method) s.method = m;
+  s.rtol = t->get<double>("rtol", number(open(0.0, 1.0)), s.rtol);
+  s.atol = t->get<double>("atol", number(at_least(0.0)), s.atol);
+  s.max_steps = t->get<long>("max_steps", integer(at_least(1)), s.max_steps);
+  const int highest = max_order_of(s.method);
+  Rule<std::int64_t> order = integer(closed(0, highest));
+  order.allowed = "an integer in [0, " + std::to_string(highest) + "] for " + method +
+                  " (0: the method's maximum)";
+  s.max_order = t->get<int>("max_order", order, s.max_order);
+  s.max_step = t->get<double>("max_step", number(at_least(0.0)), s.max_step);
+  return s;
+}
+
+// A number rule whose bounds come from other keys; the note says which.
+Rule<double> number(Interval i, std::string_view note) {
+  Rule<double> rule = number(i);
+  rule.allowed += " (" + std::string(note) + ")";
+  return rule;
+}
+
+void parse_run(const TableReader& top, RunSetup& setup) {
+  const TableReader t = top.required_table(
+      "run", {"strain", "output_interval", "average_from", "average_to", "trajectory_interval"},
+      "a table [run] with strain");
+  const double strain = t.get<double>("strain", number(above(0.0)));
+  setup.strain = strain;
+  // The default interval shrinks with a short run so that leaving the key out is always valid.
+  const OutputSettings defaults;
+  const double interval = std::min(defaults.interval, strain);
+  setup.output.interval = t.get<double>(
+      "output_interval", number(open_closed(0.0, strain), "at most run.strain"), interval);
+  setup.output.trajectory_interval =
+      t.get<double>("trajectory_interval", number(at_least(0.0)), defaults.trajectory_interval);
+  // The window must be non-empty: from < to <= strain, hence from < strain.
+  setup.average.from = t.get<double>(
+      "average_from", number(closed_open(0.0, strain), "below run.strain"), strain / 2);
+  setup.average.to = t.get<double>(
+      "average_to",
+      number(open_closed(setup.average.from, strain), "above run.average_from, at most run.strain"),
+      strain);
+}
+
+// ---------------------------------------------------------------------------------------------
+// to_json pieces.
+
+nlohmann::json particles_json(const ParticleSource& source) {
+  if (const auto* file = std::get_if<ParticlesFromFile>(&source)) return {{"file", file->path}};
+  const auto& p = std::get<GeneratedParticles>(source);
+  return {{"count", p.count},
+          {"volume_fraction", p.volume_fraction},
+          {"size_ratio", p.size_ratio},
+          {"small_fraction", p.small_fraction},
+          {"seed", p.seed},
+          {"overlap_tolerance", p.overlap_tolerance}};
+}
+
+nlohmann::json control_json(const Control& control) {
+  const auto& rate = std::get<RateControl>(control);
+  return {{"mode", std::string(rate_mode_name)}, {"shear_rate", rate.shear_rate}};
+}
+
+nlohmann::json terms_json(const std::vector<TermParams>& terms) {
+  nlohmann::json out = nlohmann::json::object();
+  for (const auto& term : terms) {
+    if (std::holds_alternative<StokesDragParams>(term)) {
+      out[std::string(stokes_drag_name)] = nlohmann::json::object();
+    } else {
+      out[std::string(contact_spring_name)] = {
+          {"normal_stiffness", std::get<ContactSpringParams>(term).normal_stiffness}};
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+RunSetup parse_scene(std::string_view text, std::string_view origin,
+                     const std::filesystem::path& base_directory) {
+  toml::table root;
+  try {
+    root = toml::parse(text, origin);
+  } catch (const toml::parse_error& e) {
+    const toml::source_position where = e.source().begin;
+    throw InputError(std::string(origin) + ", line " + std::to_string(where.line) + ", column " +
+                     std::to_string(where.column) +
+                     ": TOML syntax error: " + std::string(e.description()));
+  }
+
+  const Source source{text, origin};
+  const TableReader top(source, root, "",
+                        {"particles", "control", "terms", "neighbours", "integrator", "run"},
+                        "table");
+  RunSetup setup;
+  setup.base_directory = base_directory;
+  setup.scene.particles = parse_particles(top, base_directory);
+  setup.scene.control = parse_control(top);
+  setup.scene.terms = parse_terms(top, source);
+  setup.neighbours = parse_neighbours(top);
+  setup.integrator = parse_integrator(top);
+  parse_run(top, setup);
+  return setup;
+}
+
+RunSetup read_scene_file(const std::filesystem::path& path) {
+  const auto cannot_read = [&path](const std::string& why) {
+    return InputError("cannot read scene file " + in_quotes(path.string()) + ": " + why);
+  };
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) throw cannot_read("no such file");
+  if (std::filesystem::is_directory(path, ec)) throw cannot_read("it is a directory");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw cannot_read("it cannot be opened (permissions?)");
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) throw cannot_read("reading failed");
+  return parse_scene(text.str(), path.string(), path.parent_path());
+}
+
+nlohmann::json to_json(const RunSetup& setup) {
+  const IntegratorSettings& integrator = setup.integrator;
+  return {
+      {"particles", particles_json(setup.scene.particles)},
+      {"control", control_json(setup.scene.control)},
+      {"terms", terms_json(setup.scene.terms)},
+      {"neighbours", {{"skin", setup.neighbours.skin}}},
+      {"integrator",
+       {{"method", std::string(method_name(integrator.method))},
+        {"rtol", integrator.rtol},
+        {"atol", integrator.atol},
+        {"max_steps", integrator.max_steps},
+        {"max_order", integrator.max_order},
+        {"max_step", integrator.max_step}}},
+      {"run",
+       {{"strain", setup.strain},
+        {"output_interval", setup.output.interval},
+        {"average_from", setup.average.from},
+        {"average_to", setup.average.to},
+        {"trajectory_interval", setup.output.trajectory_interval}}},
+  };
+}
+
+}  // namespace thicken

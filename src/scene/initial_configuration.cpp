@@ -1,0 +1,192 @@
+#include "thicken/scene/initial_configuration.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <random>
+#include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "thicken/core/error.hpp"
+#include "thicken/neighbours/neighbour_list.hpp"
+
+namespace thicken {
+namespace {
+
+std::string number_text(double v) {
+  std::ostringstream out;
+  out.precision(12);
+  out << v;
+  return out.str();
+}
+
+void validate_species(int count, double size_ratio, double small_fraction) {
+  if (count < 1) throw InputError("particles.count", std::to_string(count), "an integer >= 1");
+  if (!(size_ratio > 0.0 && size_ratio <= 1.0))
+    throw InputError("particles.size_ratio", number_text(size_ratio),
+                     "a number in (0, 1] (alpha = d2/d1; 1 is monodisperse)");
+  if (!(small_fraction >= 0.0 && small_fraction <= 1.0))
+    throw InputError("particles.small_fraction", number_text(small_fraction),
+                     "a number in [0, 1] (xi = V2/(V1+V2))");
+}
+
+void validate(const GeneratedParticles& p) {
+  validate_species(p.count, p.size_ratio, p.small_fraction);
+  if (!(p.volume_fraction > 0.0 && p.volume_fraction < 0.74))
+    throw InputError("particles.volume_fraction", number_text(p.volume_fraction),
+                     "a number in (0, 0.74)");
+  if (!(p.overlap_tolerance > 0.0) || !std::isfinite(p.overlap_tolerance))
+    throw InputError("particles.overlap_tolerance", number_text(p.overlap_tolerance),
+                     "a finite length > 0 (in units of the small radius)");
+}
+
+// Uniform in [0, 1) from the top 53 bits: std::mt19937_64's output sequence is fixed by the
+// standard, std::uniform_real_distribution's mapping is not, so this keeps seeds portable.
+double uniform01(std::mt19937_64& rng) {
+  return static_cast<double>(rng() >> 11) * 0x1.0p-53;
+}
+
+struct Relaxation {
+  int sweeps = 0;
+  double largest_overlap = 0.0;
+  bool converged = false;
+};
+
+// Largest overlap a_i + a_j - r over the listed pairs (0 if none); the list must be valid.
+double largest_overlap(const NeighbourList& list, const std::vector<Vec3>& position,
+                       const std::vector<double>& radius, const LeesEdwardsBox& box) {
+  double worst = 0.0;
+  for (const NeighbourPair& p : list.pairs()) {
+    const double r = box.separation(position[p.i], position[p.j], 0.0).norm();
+    worst = std::max(worst, radius[p.i] + radius[p.j] - r);
+  }
+  return worst;
+}
+
+// Overdamped descent of the harmonic overlap energy E = sum 1/2 overlap^2 (M2), frictionless and
+// unsheared, done pair by pair (nonlinear Gauss-Seidel): each overlapping pair is moved apart
+// along its line of centres to the contact distance, i moving the share a_j / (a_i + a_j) (the
+// Stokes mobility 1/a, so small spheres move more). That is the exact minimiser of the pair's
+// energy along the mobility-weighted direction, hence unconditionally stable, unlike a Jacobi
+// (sum of forces) step whose stable size shrinks with the contact number of the large spheres.
+// Pairs are pushed to a small positive gap (margin) so that the last sweeps do not keep
+// re-creating overlaps just above the tolerance.
+Relaxation relax(std::vector<Vec3>& position, const std::vector<double>& radius,
+                 const LeesEdwardsBox& box, double tolerance, double skin, int max_sweeps) {
+  const double margin = 0.5 * tolerance;
+  NeighbourList list(NeighbourSettings{skin}, [margin](double, double) { return margin; });
+  Relaxation result;
+  for (int sweep = 1; sweep <= max_sweeps; ++sweep) {
+    result.sweeps = sweep;
+    if (list.needs_rebuild(position, 0.0)) list.build(position, radius, box, 0.0);
+    double worst = 0.0;  // largest overlap met in this sweep (before its own correction)
+    for (const NeighbourPair& p : list.pairs()) {
+      const double ai = radius[p.i];
+      const double aj = radius[p.j];
+      const Vec3 d = box.separation(position[p.i], position[p.j], 0.0);
+      const double target = ai + aj + margin;
+      const double r2 = d.squaredNorm();
+      if (r2 >= target * target) continue;
+      const double r = std::sqrt(r2);
+      worst = std::max(worst, ai + aj - r);
+      // Coincident centres (possible only in a random start) get a fixed direction.
+      const Vec3 n = r > 1e-12 * target ? Vec3(d / r) : Vec3(1.0, 0.0, 0.0);
+      const Vec3 push = (target - r) * n;
+      const double share_i = aj / (ai + aj);
+      position[p.i] -= share_i * push;
+      position[p.j] += (1.0 - share_i) * push;
+    }
+    if (worst < tolerance) {
+      // Later corrections in a sweep can re-open earlier pairs: confirm on a valid list.
+      if (list.needs_rebuild(position, 0.0)) list.build(position, radius, box, 0.0);
+      result.largest_overlap = largest_overlap(list, position, radius, box);
+      if (result.largest_overlap < tolerance) {
+        result.converged = true;
+        return result;
+      }
+    } else {
+      result.largest_overlap = worst;
+    }
+  }
+  return result;
+}
+
+}  // namespace
+
+int small_particle_count(int count, double size_ratio, double small_fraction) {
+  validate_species(count, size_ratio, small_fraction);
+  if (small_fraction == 0.0) return 0;
+  // Monodisperse: the species labels carry no meaning, so every sphere is "small" (radius 1).
+  if (small_fraction == 1.0 || size_ratio == 1.0) return count;
+  const double alpha3 = size_ratio * size_ratio * size_ratio;
+  const double x = 1.0 / (1.0 + alpha3 * (1.0 / small_fraction - 1.0));  // M2
+  return static_cast<int>(std::clamp<long>(std::lround(count * x), 0L, count));
+}
+
+Configuration generate_configuration(const GeneratedParticles& params, GenerationReport* report) {
+  const auto start = std::chrono::steady_clock::now();
+  validate(params);
+
+  const int small = small_particle_count(params.count, params.size_ratio, params.small_fraction);
+  const int large = params.count - small;
+  const double small_radius = 1.0;  // M1: lengths in units of a2
+  const double large_radius = 1.0 / params.size_ratio;
+
+  Particles particles;
+  particles.position.reserve(static_cast<std::size_t>(params.count));
+  particles.radius.reserve(static_cast<std::size_t>(params.count));
+  particles.species.reserve(static_cast<std::size_t>(params.count));
+  for (int k = 0; k < large; ++k) particles.add(Vec3::Zero(), large_radius, Species::large);
+  for (int k = 0; k < small; ++k) particles.add(Vec3::Zero(), small_radius, Species::small);
+
+  // phi = total particle volume / L^3 (M2).
+  const double edge = std::cbrt(particles.total_volume() / params.volume_fraction);
+  const double largest = particles.largest_radius();
+  // The relaxation's neighbour list needs L/2 >= 2 a_max + margin + skin (unique minimum image);
+  // the skin shrinks for small boxes, down to a floor below which the system is too small to use.
+  const double room = 0.5 * edge - 2.0 * largest - params.overlap_tolerance;
+  const double skin = std::min(1.0, room);
+  if (!(skin >= 0.05))
+    throw InputError("particles.count", std::to_string(params.count),
+                     "enough particles that the box edge L = " + number_text(edge) +
+                         " exceeds 4 x the largest radius " + number_text(largest) +
+                         " with room to spare (about " + number_text(4.0 * largest + 0.1) +
+                         "); raise particles.count");
+  LeesEdwardsBox box(edge);
+
+  std::mt19937_64 rng(params.seed);
+  for (Vec3& r : particles.position) {
+    const double x = uniform01(rng);
+    const double y = uniform01(rng);
+    const double z = uniform01(rng);
+    r = edge * Vec3(x, y, z);
+  }
+
+  // Generous: the paper's mixture needs of the order of a hundred sweeps.
+  constexpr int kMaxSweeps = 20000;
+  const Relaxation relaxed =
+      relax(particles.position, particles.radius, box, params.overlap_tolerance, skin, kMaxSweeps);
+  if (!relaxed.converged)
+    throw Error("generate_configuration: the soft-sphere relaxation did not converge in " +
+                std::to_string(relaxed.sweeps) + " sweeps (largest overlap " +
+                number_text(relaxed.largest_overlap) + " > particles.overlap_tolerance " +
+                number_text(params.overlap_tolerance) +
+                "); lower particles.volume_fraction or raise particles.overlap_tolerance");
+
+  for (Vec3& r : particles.position) r = box.wrap(r, 0.0);
+
+  if (report) {
+    report->wall_seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    report->largest_overlap = relaxed.largest_overlap;
+    report->relaxation_sweeps = relaxed.sweeps;
+    report->large_count = large;
+    report->small_count = small;
+  }
+  return Configuration{std::move(particles), box, 0.0, 0.0};
+}
+
+}  // namespace thicken

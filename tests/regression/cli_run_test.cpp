@@ -1,0 +1,160 @@
+// The `thicken run` command end to end on a tiny scene: outputs, refusals, exit codes.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+#include <unistd.h>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Result {
+  int exit_code;
+  std::string output;  // stdout and stderr
+};
+
+Result run_cli(const std::string& args) {
+  const fs::path log =
+      fs::temp_directory_path() / ("thicken_cli_" + std::to_string(::getpid()) + ".log");
+  const std::string cmd = std::string(THICKEN_CLI) + " " + args + " > " + log.string() + " 2>&1";
+  const int status = std::system(cmd.c_str());
+  std::ifstream in(log);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  fs::remove(log);
+  return {WEXITSTATUS(status), ss.str()};
+}
+
+fs::path fresh_dir(const std::string& name) {
+  const fs::path d =
+      fs::temp_directory_path() / ("thicken_test_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+const char* kTinyScene = R"(
+[particles]
+count = 80
+volume_fraction = 0.4
+size_ratio = 0.5
+small_fraction = 0.5
+seed = 3
+
+[control]
+mode = "rate"
+shear_rate = 1.0
+
+[terms.stokes_drag]
+[terms.contact_spring]
+normal_stiffness = 1000
+
+[run]
+strain = 0.2
+output_interval = 0.02
+average_from = 0.1
+average_to = 0.2
+trajectory_interval = 0.1
+)";
+
+fs::path write_scene(const fs::path& dir, const std::string& text) {
+  const fs::path p = dir / "scene.toml";
+  std::ofstream(p) << text;
+  return p;
+}
+
+TEST(CliRun, WritesTimeseriesSummaryFinalConfigurationAndTrajectory) {
+  const fs::path dir = fresh_dir("outputs");
+  const fs::path scene = write_scene(dir, kTinyScene);
+  const Result r = run_cli("run " + scene.string() + " --out " + (dir / "out").string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("results in"), std::string::npos);
+
+  std::ifstream ts(dir / "out" / "timeseries.csv");
+  std::string header;
+  std::getline(ts, header);
+  for (const char* col :
+       {"strain", "time", "shear_rate", "sigma_xz", "sigma_xz_solvent", "sigma_xz_contact_normal",
+        "eta_r", "N1", "N2", "pressure", "Z", "largest_overlap", "steps", "rhs_evals"})
+    EXPECT_NE(header.find(col), std::string::npos) << col;
+  int rows = 0;
+  for (std::string line; std::getline(ts, line);) ++rows;
+  EXPECT_EQ(rows, 11);  // strain 0, 0.02, ..., 0.2
+
+  nlohmann::json summary = nlohmann::json::parse(std::ifstream(dir / "out" / "summary.json"));
+  EXPECT_TRUE(summary["eta_r"]["mean"].is_number());
+  EXPECT_TRUE(summary["eta_r"]["sem"].is_number());
+  EXPECT_GT(summary["eta_r"]["mean"].get<double>(), 1.0);  // contacts add to the solvent's 1
+  EXPECT_GT(summary["solver"]["steps"].get<long>(), 0);
+  EXPECT_GT(summary["solver"]["rhs_evals"].get<long>(), 0);
+  EXPECT_TRUE(summary["wall_seconds"].is_number());
+  EXPECT_TRUE(summary["version"].is_string());
+  EXPECT_EQ(summary["scene"]["particles"]["count"], 80);
+  EXPECT_NEAR(summary["final_strain"].get<double>(), 0.2, 1e-12);
+
+  EXPECT_TRUE(fs::exists(dir / "out" / "final.xyz"));
+  std::ifstream traj(dir / "out" / "trajectory.xyz");
+  int frames = 0;
+  for (std::string line; std::getline(traj, line);) frames += line.rfind("Lattice=", 0) == 0;
+  EXPECT_EQ(frames, 3);  // strain 0, 0.1, 0.2
+  fs::remove_all(dir);
+}
+
+TEST(CliRun, RestartsFromItsFinalConfiguration) {
+  const fs::path dir = fresh_dir("restart");
+  const fs::path scene = write_scene(dir, kTinyScene);
+  ASSERT_EQ(run_cli("run " + scene.string() + " -q --out " + (dir / "a").string()).exit_code, 0);
+  std::string text = kTinyScene;
+  const auto begin = text.find("[particles]"), end = text.find("[control]");
+  text.replace(begin, end - begin, "[particles]\nfile = \"a/final.xyz\"\n\n");
+  const fs::path scene2 = dir / "continue.toml";
+  std::ofstream(scene2) << text;
+  const Result r = run_cli("run " + scene2.string() + " -q --out " + (dir / "b").string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  nlohmann::json summary = nlohmann::json::parse(std::ifstream(dir / "b" / "summary.json"));
+  EXPECT_NEAR(summary["final_strain"].get<double>(), 0.4, 1e-12);
+  fs::remove_all(dir);
+}
+
+TEST(CliRun, ExistingOutputIsNeverOverwrittenUnlessForced) {
+  const fs::path dir = fresh_dir("force");
+  const fs::path scene = write_scene(dir, kTinyScene);
+  const fs::path out = dir / "out";
+  fs::create_directories(out);
+  std::ofstream(out / "timeseries.csv") << "precious\n";
+  const Result refused = run_cli("run " + scene.string() + " --out " + out.string());
+  EXPECT_EQ(refused.exit_code, 2);
+  EXPECT_NE(refused.output.find("--force"), std::string::npos) << refused.output;
+  std::ifstream kept(out / "timeseries.csv");
+  std::string line;
+  std::getline(kept, line);
+  EXPECT_EQ(line, "precious");
+  const Result forced = run_cli("run " + scene.string() + " -q --force --out " + out.string());
+  EXPECT_EQ(forced.exit_code, 0) << forced.output;
+  fs::remove_all(dir);
+}
+
+TEST(CliRun, BadSceneIsRefusedWithTheKeyAndExitCode2BeforeAnyOutput) {
+  const fs::path dir = fresh_dir("bad");
+  std::string text = kTinyScene;
+  text.replace(text.find("volume_fraction = 0.4"), 21, "volume_fraction = 1.2");
+  const fs::path scene = write_scene(dir, text);
+  const Result r = run_cli("run " + scene.string() + " --out " + (dir / "out").string());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("particles.volume_fraction"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("1.2"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir / "out"));
+  const Result missing =
+      run_cli("run " + (dir / "nope.toml").string() + " --out " + (dir / "o").string());
+  EXPECT_EQ(missing.exit_code, 2);
+  EXPECT_NE(missing.output.find("nope.toml"), std::string::npos) << missing.output;
+  fs::remove_all(dir);
+}
+
+}  // namespace

@@ -1,0 +1,407 @@
+#include "thicken/io/scene_file.hpp"
+
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <variant>
+
+#include <gtest/gtest.h>
+
+#include "thicken/core/error.hpp"
+
+namespace thicken {
+namespace {
+
+// Every key set, to values other than the defaults, so that a read value can be told from a
+// default.
+constexpr std::string_view base_scene = R"toml(
+[particles]
+count = 40
+volume_fraction = 0.4
+size_ratio = 0.5
+small_fraction = 0.3
+seed = 7
+overlap_tolerance = 1e-3
+
+[control]
+mode = "rate"
+shear_rate = 0.5
+
+[terms.stokes_drag]
+
+[terms.contact_spring]
+normal_stiffness = 2e3
+
+[neighbours]
+skin = 0.5
+
+[integrator]
+method = "adams"
+rtol = 1e-5
+atol = 1e-9
+max_steps = 1000
+max_order = 3
+max_step = 0.1
+
+[run]
+strain = 3.0
+output_interval = 0.05
+average_from = 1.5
+average_to = 2.5
+trajectory_interval = 0.5
+)toml";
+
+// Only the required keys.
+constexpr std::string_view minimal_scene = R"toml(
+[particles]
+count = 10
+volume_fraction = 0.3
+[control]
+mode = "rate"
+shear_rate = 1
+[terms.stokes_drag]
+[run]
+strain = 2
+)toml";
+
+// text with its one occurrence of from replaced by to (chain calls for several changes).
+std::string modified(std::string_view from, std::string_view to,
+                     std::string_view text = base_scene) {
+  std::string out(text);
+  const auto at = out.find(from);
+  // A modification that matches nothing (or twice) would test the unmodified scene.
+  if (at == std::string::npos || out.find(from, at + 1) != std::string::npos)
+    throw std::logic_error("modification target not found exactly once: " + std::string(from));
+  return out.replace(at, from.size(), to);
+}
+
+// Inside a TEST body gtest's (private) Test::RunSetup hides thicken::RunSetup: tests spell it in
+// full.
+RunSetup parse(std::string_view text) {
+  return parse_scene(text, "test.toml");
+}
+
+// Passes when text is refused with an InputError whose message says `key = value`.
+::testing::AssertionResult refused(const std::string& text, std::string_view key,
+                                   std::string_view value) {
+  try {
+    parse(text);
+  } catch (const InputError& e) {
+    const std::string message = e.what();
+    const std::string expected = std::string(key) + " = " + std::string(value);
+    if (message.find(expected) != std::string::npos) return ::testing::AssertionSuccess();
+    return ::testing::AssertionFailure()
+           << "message \"" << message << "\" lacks \"" << expected << "\"";
+  }
+  return ::testing::AssertionFailure() << "the scene was accepted";
+}
+
+std::string error_message(const std::string& text) {
+  try {
+    parse(text);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "(accepted)";
+}
+
+TEST(SceneFile, ReadsEveryKeyOfAFullScene) {
+  const thicken::RunSetup s = parse(base_scene);
+  const auto& p = std::get<GeneratedParticles>(s.scene.particles);
+  EXPECT_EQ(p.count, 40);
+  EXPECT_DOUBLE_EQ(p.volume_fraction, 0.4);
+  EXPECT_DOUBLE_EQ(p.size_ratio, 0.5);
+  EXPECT_DOUBLE_EQ(p.small_fraction, 0.3);
+  EXPECT_EQ(p.seed, 7u);
+  EXPECT_DOUBLE_EQ(p.overlap_tolerance, 1e-3);
+  EXPECT_DOUBLE_EQ(std::get<RateControl>(s.scene.control).shear_rate, 0.5);
+  ASSERT_EQ(s.scene.terms.size(), 2u);
+  EXPECT_TRUE(std::holds_alternative<StokesDragParams>(s.scene.terms[0]));
+  EXPECT_DOUBLE_EQ(std::get<ContactSpringParams>(s.scene.terms[1]).normal_stiffness, 2e3);
+  EXPECT_DOUBLE_EQ(s.neighbours.skin, 0.5);
+  EXPECT_EQ(s.integrator.method, IntegrationMethod::adams);
+  EXPECT_DOUBLE_EQ(s.integrator.rtol, 1e-5);
+  EXPECT_DOUBLE_EQ(s.integrator.atol, 1e-9);
+  EXPECT_EQ(s.integrator.max_steps, 1000);
+  EXPECT_EQ(s.integrator.max_order, 3);
+  EXPECT_DOUBLE_EQ(s.integrator.max_step, 0.1);
+  EXPECT_DOUBLE_EQ(s.strain, 3.0);
+  EXPECT_DOUBLE_EQ(s.output.interval, 0.05);
+  EXPECT_DOUBLE_EQ(s.output.trajectory_interval, 0.5);
+  EXPECT_DOUBLE_EQ(s.average.from, 1.5);
+  EXPECT_DOUBLE_EQ(s.average.to, 2.5);
+}
+
+TEST(SceneFile, ExampleSceneParsesToTheValuesWritten) {
+  const thicken::RunSetup s = read_scene_file(THICKEN_SOURCE_DIR "/examples/default/scene.toml");
+  const auto& p = std::get<GeneratedParticles>(s.scene.particles);
+  EXPECT_EQ(p.count, 300);
+  EXPECT_DOUBLE_EQ(p.volume_fraction, 0.53);
+  EXPECT_DOUBLE_EQ(p.size_ratio, 0.25);
+  EXPECT_DOUBLE_EQ(p.small_fraction, 0.2);
+  EXPECT_EQ(p.seed, 1u);
+  EXPECT_DOUBLE_EQ(std::get<RateControl>(s.scene.control).shear_rate, 1.0);
+  ASSERT_EQ(s.scene.terms.size(), 2u);
+  EXPECT_TRUE(std::holds_alternative<StokesDragParams>(s.scene.terms[0]));
+  EXPECT_DOUBLE_EQ(std::get<ContactSpringParams>(s.scene.terms[1]).normal_stiffness, 1e4);
+  EXPECT_EQ(s.integrator.method, IntegrationMethod::bdf);
+  EXPECT_DOUBLE_EQ(s.integrator.rtol, 1e-6);
+  EXPECT_DOUBLE_EQ(s.strain, 2.0);
+  EXPECT_DOUBLE_EQ(s.output.interval, 0.01);
+  EXPECT_DOUBLE_EQ(s.average.from, 1.0);
+  EXPECT_DOUBLE_EQ(s.average.to, 2.0);
+  EXPECT_EQ(s.base_directory, std::filesystem::path(THICKEN_SOURCE_DIR "/examples/default"));
+}
+
+TEST(SceneFile, CompiledInDefaultSceneIsTheExampleScene) {
+  const thicken::RunSetup from_file =
+      read_scene_file(THICKEN_SOURCE_DIR "/examples/default/scene.toml");
+  EXPECT_EQ(to_json(parse_scene(default_scene_text(), "<default scene>")), to_json(from_file));
+}
+
+TEST(SceneFile, DefaultsFillOptionalKeys) {
+  const thicken::RunSetup s = parse(minimal_scene);
+  const auto& p = std::get<GeneratedParticles>(s.scene.particles);
+  EXPECT_EQ(p.count, 10);
+  EXPECT_DOUBLE_EQ(p.volume_fraction, 0.3);
+  EXPECT_DOUBLE_EQ(p.size_ratio, 0.25);
+  EXPECT_DOUBLE_EQ(p.small_fraction, 0.2);
+  EXPECT_EQ(p.seed, 1u);
+  EXPECT_DOUBLE_EQ(p.overlap_tolerance, 1e-4);
+  ASSERT_EQ(s.scene.terms.size(), 1u);  // no [terms.contact_spring]: no spring
+  EXPECT_TRUE(std::holds_alternative<StokesDragParams>(s.scene.terms[0]));
+  EXPECT_DOUBLE_EQ(s.neighbours.skin, 1.0);
+  EXPECT_EQ(s.integrator.method, IntegrationMethod::bdf);
+  EXPECT_DOUBLE_EQ(s.integrator.rtol, 1e-6);
+  EXPECT_DOUBLE_EQ(s.integrator.atol, 1e-10);
+  EXPECT_EQ(s.integrator.max_steps, 500000);
+  EXPECT_EQ(s.integrator.max_order, 0);
+  EXPECT_DOUBLE_EQ(s.integrator.max_step, 0.0);
+  EXPECT_DOUBLE_EQ(s.output.interval, 0.01);
+  EXPECT_DOUBLE_EQ(s.output.trajectory_interval, 0.0);
+  EXPECT_DOUBLE_EQ(s.average.from, 1.0);  // strain / 2
+  EXPECT_DOUBLE_EQ(s.average.to, 2.0);    // strain
+}
+
+TEST(SceneFile, EmptyContactSpringTableTakesTheDefaultStiffness) {
+  const thicken::RunSetup s = parse(modified("normal_stiffness = 2e3\n", ""));
+  ASSERT_EQ(s.scene.terms.size(), 2u);
+  EXPECT_DOUBLE_EQ(std::get<ContactSpringParams>(s.scene.terms[1]).normal_stiffness, 1e4);
+}
+
+TEST(SceneFile, ShortRunShrinksTheDefaultOutputInterval) {
+  const thicken::RunSetup s = parse(modified("strain = 2", "strain = 0.004", minimal_scene));
+  EXPECT_DOUBLE_EQ(s.output.interval, 0.004);
+}
+
+TEST(SceneFile, FloatKeysAcceptIntegers) {
+  const thicken::RunSetup s = parse(modified("shear_rate = 0.5", "shear_rate = 2"));
+  EXPECT_DOUBLE_EQ(std::get<RateControl>(s.scene.control).shear_rate, 2.0);
+}
+
+TEST(SceneFile, MaxOrderRangeDependsOnTheMethod) {
+  EXPECT_EQ(parse(modified("max_order = 3", "max_order = 12")).integrator.max_order, 12);
+  const std::string bdf = modified("method = \"adams\"", "method = \"bdf\"");
+  EXPECT_EQ(parse(modified("max_order = 3", "max_order = 5", bdf)).integrator.max_order, 5);
+  EXPECT_TRUE(
+      refused(modified("max_order = 3", "max_order = 6", bdf), "integrator.max_order", "6"));
+  EXPECT_TRUE(refused(modified("max_order = 3", "max_order = 13"), "integrator.max_order", "13"));
+}
+
+TEST(SceneFile, RefusesUnknownKeys) {
+  EXPECT_TRUE(
+      refused(modified("\n[particles]", "colour = \"red\"\n[particles]"), "colour", "\"red\""));
+  EXPECT_TRUE(refused(modified("[neighbours]", "[output]\n[neighbours]"), "output", "(a table)"));
+  EXPECT_TRUE(refused(modified("seed = 7", "seed = 7\ncolour = 3"), "particles.colour", "3"));
+  EXPECT_TRUE(refused(modified("normal_stiffness = 2e3", "normal_stiffness = 2e3\nmu = 1e3"),
+                      "terms.contact_spring.mu", "1e3"));
+  EXPECT_TRUE(refused(modified("[terms.stokes_drag]\n", "[terms.stokes_drag]\neta = 1\n"),
+                      "terms.stokes_drag.eta", "1"));
+  EXPECT_TRUE(refused(modified("skin = 0.5", "skin = 0.5\nevery = 10"), "neighbours.every", "10"));
+  EXPECT_TRUE(refused(modified("rtol = 1e-5", "rtol = 1e-5\norder = 2"), "integrator.order", "2"));
+  EXPECT_TRUE(refused(modified("strain = 3.0", "strain = 3.0\nsteps = 2"), "run.steps", "2"));
+}
+
+TEST(SceneFile, UnknownTermErrorListsTheKnownTerms) {
+  const std::string text =
+      modified("[terms.stokes_drag]\n", "[terms.stokes_drag]\n[terms.lubrication]\n");
+  EXPECT_TRUE(refused(text, "terms.lubrication", "(a table)"));
+  EXPECT_NE(error_message(text).find("stokes_drag, contact_spring"), std::string::npos)
+      << error_message(text);
+}
+
+TEST(SceneFile, RefusesMissingRequiredKeys) {
+  EXPECT_TRUE(refused(modified("strain = 3.0\n", ""), "run.strain", "(missing)"));
+  EXPECT_TRUE(refused(modified("mode = \"rate\"\n", ""), "control.mode", "(missing)"));
+  EXPECT_TRUE(refused(modified("shear_rate = 0.5\n", ""), "control.shear_rate", "(missing)"));
+  EXPECT_TRUE(refused(modified("count = 40\n", ""), "particles.count", "(missing)"));
+  EXPECT_TRUE(
+      refused(modified("volume_fraction = 0.4\n", ""), "particles.volume_fraction", "(missing)"));
+  EXPECT_TRUE(refused(modified("[terms.stokes_drag]\n", ""), "terms.stokes_drag", "(missing)"));
+  EXPECT_TRUE(refused(modified("[terms.stokes_drag]\n", "", minimal_scene), "terms.stokes_drag",
+                      "(missing)"));  // no [terms] at all
+  EXPECT_TRUE(refused(modified("[run]\nstrain = 2\n", "", minimal_scene), "run", "(missing)"));
+  EXPECT_TRUE(refused(modified("[control]\nmode = \"rate\"\nshear_rate = 1\n", "", minimal_scene),
+                      "control", "(missing)"));
+}
+
+TEST(SceneFile, RefusesWrongTypes) {
+  EXPECT_TRUE(refused(modified("count = 40", "count = 2.5"), "particles.count",
+                      "2.5 (a floating-point number)"));
+  EXPECT_TRUE(
+      refused(modified("count = 40", "count = \"10\""), "particles.count", "\"10\" (a string)"));
+  EXPECT_TRUE(
+      refused(modified("method = \"adams\"", "method = 3"), "integrator.method", "3 (an integer)"));
+  EXPECT_TRUE(
+      refused(modified("strain = 3.0", "strain = \"3\""), "run.strain", "\"3\" (a string)"));
+  EXPECT_TRUE(
+      refused(modified("skin = 0.5", "skin = true"), "neighbours.skin", "true (a boolean)"));
+  EXPECT_TRUE(refused(modified("\n[particles]", "neighbours = 1\n[particles]", minimal_scene),
+                      "neighbours", "1 (an integer)"));
+}
+
+TEST(SceneFile, RefusesOutOfRangeValues) {
+  EXPECT_TRUE(refused(modified("normal_stiffness = 2e3", "normal_stiffness = -1"),
+                      "terms.contact_spring.normal_stiffness", "-1"));
+  EXPECT_TRUE(refused(modified("volume_fraction = 0.4", "volume_fraction = 1.0"),
+                      "particles.volume_fraction", "1.0"));
+  EXPECT_TRUE(refused(modified("volume_fraction = 0.4", "volume_fraction = 0.74"),
+                      "particles.volume_fraction", "0.74"));
+  EXPECT_TRUE(refused(modified("count = 40", "count = 0"), "particles.count", "0"));
+  EXPECT_TRUE(refused(modified("count = 40", "count = 3000000000"), "particles.count",
+                      "3000000000"));  // beyond int
+  EXPECT_TRUE(refused(modified("small_fraction = 0.3", "small_fraction = 1.5"),
+                      "particles.small_fraction", "1.5"));
+  EXPECT_TRUE(refused(modified("size_ratio = 0.5", "size_ratio = 0"), "particles.size_ratio", "0"));
+  EXPECT_TRUE(refused(modified("seed = 7", "seed = -1"), "particles.seed", "-1"));
+  EXPECT_TRUE(refused(modified("overlap_tolerance = 1e-3", "overlap_tolerance = 0.0"),
+                      "particles.overlap_tolerance", "0.0"));
+  EXPECT_TRUE(refused(modified("shear_rate = 0.5", "shear_rate = 0"), "control.shear_rate", "0"));
+  EXPECT_TRUE(
+      refused(modified("mode = \"rate\"", "mode = \"stress\""), "control.mode", "\"stress\""));
+  EXPECT_TRUE(refused(modified("skin = 0.5", "skin = 0"), "neighbours.skin", "0"));
+  EXPECT_TRUE(refused(modified("method = \"adams\"", "method = \"euler\""), "integrator.method",
+                      "\"euler\""));
+  EXPECT_TRUE(refused(modified("rtol = 1e-5", "rtol = 0"), "integrator.rtol", "0"));
+  EXPECT_TRUE(refused(modified("atol = 1e-9", "atol = -1e-9"), "integrator.atol", "-1e-9"));
+  EXPECT_TRUE(refused(modified("max_steps = 1000", "max_steps = 0"), "integrator.max_steps", "0"));
+  EXPECT_TRUE(
+      refused(modified("max_step = 0.1", "max_step = -0.1"), "integrator.max_step", "-0.1"));
+  EXPECT_TRUE(refused(modified("strain = 3.0", "strain = 0"), "run.strain", "0"));
+  EXPECT_TRUE(refused(modified("average_from = 1.5", "average_from = 2.6"), "run.average_to",
+                      "2.5"));  // from > to
+  EXPECT_TRUE(refused(modified("average_to = 2.5", "average_to = 3.5"), "run.average_to", "3.5"));
+  EXPECT_TRUE(
+      refused(modified("average_from = 1.5", "average_from = -1"), "run.average_from", "-1"));
+  EXPECT_TRUE(refused(modified("output_interval = 0.05", "output_interval = 4"),
+                      "run.output_interval", "4"));
+  EXPECT_TRUE(refused(modified("trajectory_interval = 0.5", "trajectory_interval = -1"),
+                      "run.trajectory_interval", "-1"));
+}
+
+TEST(SceneFile, RefusesNanAndInfinity) {
+  EXPECT_TRUE(refused(modified("volume_fraction = 0.4", "volume_fraction = nan"),
+                      "particles.volume_fraction", "nan"));
+  EXPECT_TRUE(refused(modified("strain = 3.0", "strain = inf"), "run.strain", "inf"));
+  EXPECT_TRUE(refused(modified("normal_stiffness = 2e3", "normal_stiffness = +inf"),
+                      "terms.contact_spring.normal_stiffness", "+inf"));
+}
+
+TEST(SceneFile, ErrorNamesTheOriginAndLineAndTheRule) {
+  // count is on line 3 of base_scene (it starts with a newline).
+  const std::string message = error_message(modified("count = 40", "count = 0"));
+  EXPECT_NE(message.find("test.toml, line 3"), std::string::npos) << message;
+  EXPECT_NE(message.find("an integer >= 1"), std::string::npos) << message;
+}
+
+TEST(SceneFile, RefusesGeneratorKeysTogetherWithFile) {
+  const std::string text = modified("seed = 7", "seed = 7\nfile = \"final.xyz\"");
+  EXPECT_TRUE(refused(text, "particles.file", "\"final.xyz\""));
+  EXPECT_NE(error_message(text).find("particles.count"), std::string::npos) << error_message(text);
+}
+
+constexpr std::string_view generator_keys =
+    "count = 40\nvolume_fraction = 0.4\nsize_ratio = 0.5\nsmall_fraction = 0.3\nseed = 7\n"
+    "overlap_tolerance = 1e-3\n";
+
+TEST(SceneFile, FileSourceIsResolvedAgainstTheBaseDirectory) {
+  const std::string relative = modified(generator_keys, "file = \"start.xyz\"\n");
+  EXPECT_EQ(std::get<ParticlesFromFile>(parse(relative).scene.particles).path, "start.xyz");
+  const thicken::RunSetup based = parse_scene(relative, "test.toml", "/data/run");
+  EXPECT_EQ(std::get<ParticlesFromFile>(based.scene.particles).path, "/data/run/start.xyz");
+  EXPECT_EQ(based.base_directory, std::filesystem::path("/data/run"));
+  const std::string absolute = modified(generator_keys, "file = \"/abs/start.xyz\"\n");
+  EXPECT_EQ(
+      std::get<ParticlesFromFile>(parse_scene(absolute, "t", "/data/run").scene.particles).path,
+      "/abs/start.xyz");
+  EXPECT_TRUE(refused(modified(generator_keys, "file = \"\"\n"), "particles.file", "\"\""));
+  EXPECT_TRUE(refused(modified(generator_keys, "file = 3\n"), "particles.file", "3 (an integer)"));
+}
+
+TEST(SceneFile, ReadSceneFileResolvesAgainstTheFilesDirectory) {
+  const std::filesystem::path dir =
+      std::filesystem::path(::testing::TempDir()) / "thicken_scene_file_test";
+  std::filesystem::create_directories(dir);
+  const std::filesystem::path file = dir / "scene.toml";
+  std::ofstream(file) << modified(generator_keys, "file = \"start.xyz\"\n");
+  const thicken::RunSetup s = read_scene_file(file);
+  EXPECT_EQ(std::get<ParticlesFromFile>(s.scene.particles).path, (dir / "start.xyz").string());
+  std::filesystem::remove_all(dir);
+}
+
+TEST(SceneFile, ReadSceneFileNamesAMissingFile) {
+  const std::string path = "/nonexistent/thicken/scene.toml";
+  try {
+    read_scene_file(path);
+    FAIL() << "a missing file was read";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+  }
+}
+
+TEST(SceneFile, SyntaxErrorNamesOriginAndLine) {
+  // skin is on line 20 of base_scene.
+  const std::string message = error_message(modified("skin = 0.5", "skin = = 0.5"));
+  EXPECT_NE(message.find("test.toml, line 20"), std::string::npos) << message;
+}
+
+TEST(SceneFile, JsonEchoHasEveryKeyResolved) {
+  const nlohmann::json j = to_json(parse(minimal_scene));
+  EXPECT_EQ(j["particles"]["count"], 10);
+  EXPECT_EQ(j["particles"]["size_ratio"], 0.25);
+  EXPECT_EQ(j["particles"]["small_fraction"], 0.2);
+  EXPECT_EQ(j["particles"]["seed"], 1);
+  EXPECT_EQ(j["particles"]["overlap_tolerance"], 1e-4);
+  EXPECT_EQ(j["control"]["mode"], "rate");
+  EXPECT_EQ(j["control"]["shear_rate"], 1.0);
+  EXPECT_EQ(j["terms"], nlohmann::json({{"stokes_drag", nlohmann::json::object()}}));
+  EXPECT_EQ(j["neighbours"]["skin"], 1.0);
+  EXPECT_EQ(j["integrator"]["method"], "bdf");
+  for (const char* key : {"rtol", "atol", "max_steps", "max_order", "max_step"})
+    EXPECT_TRUE(j["integrator"].contains(key)) << key;
+  EXPECT_EQ(j["run"]["strain"], 2.0);
+  EXPECT_EQ(j["run"]["output_interval"], 0.01);
+  EXPECT_EQ(j["run"]["average_from"], 1.0);
+  EXPECT_EQ(j["run"]["average_to"], 2.0);
+  EXPECT_EQ(j["run"]["trajectory_interval"], 0.0);
+}
+
+TEST(SceneFile, JsonEchoOfTheDefaultScene) {
+  const nlohmann::json j = to_json(parse_scene(default_scene_text(), "<default scene>"));
+  for (const char* table : {"particles", "control", "terms", "neighbours", "integrator", "run"})
+    EXPECT_TRUE(j.contains(table)) << table;
+  EXPECT_EQ(j["terms"]["contact_spring"]["normal_stiffness"], 1e4);
+  EXPECT_TRUE(j["terms"]["stokes_drag"].is_object());
+  EXPECT_EQ(j["particles"]["volume_fraction"], 0.53);
+}
+
+TEST(SceneFile, JsonEchoOfAFileSource) {
+  const std::string text = modified(generator_keys, "file = \"start.xyz\"\n");
+  EXPECT_EQ(to_json(parse_scene(text, "t", "/d"))["particles"],
+            nlohmann::json({{"file", "/d/start.xyz"}}));
+}
+
+}  // namespace
+}  // namespace thicken
