@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <random>
 #include <sstream>
 #include <string>
@@ -49,6 +50,12 @@ double uniform01(std::mt19937_64& rng) {
   return static_cast<double>(rng() >> 11) * 0x1.0p-53;
 }
 
+// Gauss-Seidel over-relaxation factor at the start of the relaxation, and the factor by which
+// (omega - 1) shrinks after a sweep that raised the energy. Measured: omega = 1 needs ~10x more
+// sweeps; a fixed omega >= 1.7 turns chaotic for monodisperse phi >= 0.6.
+constexpr double kOverRelaxation = 1.7;
+constexpr double kBackOff = 0.5;
+
 struct Relaxation {
   int sweeps = 0;
   double largest_overlap = 0.0;
@@ -68,21 +75,24 @@ double largest_overlap(const NeighbourList& list, const std::vector<Vec3>& posit
 
 // Overdamped descent of the harmonic overlap energy E = sum 1/2 overlap^2 (M2), frictionless and
 // unsheared, done pair by pair (nonlinear Gauss-Seidel): each overlapping pair is moved apart
-// along its line of centres to the contact distance, i moving the share a_j / (a_i + a_j) (the
-// Stokes mobility 1/a, so small spheres move more). That is the exact minimiser of the pair's
-// energy along the mobility-weighted direction, hence unconditionally stable, unlike a Jacobi
-// (sum of forces) step whose stable size shrinks with the contact number of the large spheres.
-// Pairs are pushed to a small positive gap (margin) so that the last sweeps do not keep
-// re-creating overlaps just above the tolerance.
+// along its line of centres, i taking the share a_j / (a_i + a_j) of the move (the Stokes
+// mobility 1/a, so small spheres move more). With omega = 1 the move is the exact minimiser of
+// the pair's energy along that direction, so no step size has to be tuned to the contact number
+// of the large spheres, as a Jacobi (sum of forces) step would need; omega > 1 over-relaxes.
+// Pairs are pushed to a small positive gap (margin, hence the list's range) so that the last
+// sweeps do not keep re-creating overlaps just above the tolerance.
 Relaxation relax(std::vector<Vec3>& position, const std::vector<double>& radius,
                  const LeesEdwardsBox& box, double tolerance, double skin, int max_sweeps) {
   const double margin = 0.5 * tolerance;
   NeighbourList list(NeighbourSettings{skin}, [margin](double, double) { return margin; });
   Relaxation result;
+  double omega = kOverRelaxation;
+  double last_energy = std::numeric_limits<double>::infinity();
   for (int sweep = 1; sweep <= max_sweeps; ++sweep) {
     result.sweeps = sweep;
     if (list.needs_rebuild(position, 0.0)) list.build(position, radius, box, 0.0);
-    double worst = 0.0;  // largest overlap met in this sweep (before its own correction)
+    double worst = 0.0;   // largest overlap met in this sweep (before its own correction)
+    double energy = 0.0;  // sum of (target - r)^2 met in this sweep
     for (const NeighbourPair& p : list.pairs()) {
       const double ai = radius[p.i];
       const double aj = radius[p.j];
@@ -92,13 +102,18 @@ Relaxation relax(std::vector<Vec3>& position, const std::vector<double>& radius,
       if (r2 >= target * target) continue;
       const double r = std::sqrt(r2);
       worst = std::max(worst, ai + aj - r);
+      energy += (target - r) * (target - r);
       // Coincident centres (possible only in a random start) get a fixed direction.
       const Vec3 n = r > 1e-12 * target ? Vec3(d / r) : Vec3(1.0, 0.0, 0.0);
-      const Vec3 push = (target - r) * n;
+      const Vec3 push = omega * (target - r) * n;
       const double share_i = aj / (ai + aj);
       position[p.i] -= share_i * push;
       position[p.j] += (1.0 - share_i) * push;
     }
+    // Over-relaxation can turn chaotic when dense: back off towards plain Gauss-Seidel (omega = 1,
+    // which only ever moves a pair to contact) whenever a sweep fails to lower the energy.
+    if (energy > last_energy) omega = 1.0 + kBackOff * (omega - 1.0);
+    last_energy = energy;
     if (worst < tolerance) {
       // Later corrections in a sweep can re-open earlier pairs: confirm on a valid list.
       if (list.needs_rebuild(position, 0.0)) list.build(position, radius, box, 0.0);
@@ -147,14 +162,17 @@ Configuration generate_configuration(const GeneratedParticles& params, Generatio
   const double largest = particles.largest_radius();
   // The relaxation's neighbour list needs L/2 >= 2 a_max + margin + skin (unique minimum image);
   // the skin shrinks for small boxes, down to a floor below which the system is too small to use.
+  constexpr double kSmallestSkin = 0.05;
   const double room = 0.5 * edge - 2.0 * largest - params.overlap_tolerance;
   const double skin = std::min(1.0, room);
-  if (!(skin >= 0.05))
-    throw InputError("particles.count", std::to_string(params.count),
-                     "enough particles that the box edge L = " + number_text(edge) +
-                         " exceeds 4 x the largest radius " + number_text(largest) +
-                         " with room to spare (about " + number_text(4.0 * largest + 0.1) +
-                         "); raise particles.count");
+  if (!(skin >= kSmallestSkin))
+    throw InputError(
+        "particles.count", std::to_string(params.count),
+        "enough particles for a box edge of at least " +
+            number_text(2.0 * (2.0 * largest + params.overlap_tolerance + kSmallestSkin)) +
+            " (about 4 largest radii, so that no sphere can touch its own image or "
+            "two images of another); here L = " +
+            number_text(edge));
   LeesEdwardsBox box(edge);
 
   std::mt19937_64 rng(params.seed);
@@ -165,7 +183,8 @@ Configuration generate_configuration(const GeneratedParticles& params, Generatio
     r = edge * Vec3(x, y, z);
   }
 
-  // Generous: the paper's mixture needs of the order of a hundred sweeps.
+  // Generous. Measured at N = 2000: the paper's mixture needs ~15 sweeps, monodisperse phi = 0.6
+  // ~120, phi = 0.62 ~3000; phi = 0.63 fails (20000 sweeps, ~10 s).
   constexpr int kMaxSweeps = 20000;
   const Relaxation relaxed =
       relax(particles.position, particles.radius, box, params.overlap_tolerance, skin, kMaxSweeps);

@@ -5,7 +5,8 @@
 // A pair (i, j), i < j, is listed when the centre distance of the nearest images is below
 // a_i + a_j + range(a_i, a_j) + skin, where range is the largest surface gap at which any term
 // acts. The list stays valid (a superset of the interacting pairs) while
-//   |gamma - gamma_build| * (largest listed centre distance) + 2 max_i |nonaffine displacement_i|
+//   |gamma - gamma_build| * (largest cutoff a_i + a_j + range + skin)
+//       + 2 max_i |nonaffine displacement_i|
 // stays below the skin; needs_rebuild() checks exactly that.
 #include <cstddef>
 #include <cstdint>
@@ -13,8 +14,8 @@
 #include <span>
 #include <vector>
 
-#include "thicken/core/vector.hpp"
 #include "thicken/core/lees_edwards_box.hpp"
+#include "thicken/core/vector.hpp"
 
 namespace thicken {
 
@@ -36,7 +37,8 @@ class NeighbourList {
  public:
   NeighbourList(NeighbourSettings settings, PairRange range);
 
-  // Rebuilds from scratch. positions may be unwrapped (they are wrapped internally at strain).
+  // Rebuilds from scratch. positions may be unwrapped (they are wrapped internally at strain);
+  // needs_rebuild must then be given positions in the same (unwrapped) form.
   // Throws InputError if the box is too small for the cutoff (minimum image not unique).
   void build(std::span<const Vec3> positions, std::span<const double> radius,
              const LeesEdwardsBox& box, double strain);
@@ -55,7 +57,7 @@ class NeighbourList {
   std::vector<NeighbourPair> pairs_;
   std::vector<Vec3> built_positions_;  // as given to build (unwrapped)
   double built_strain_ = 0.0;
-  double largest_cutoff_ = 0.0;  // largest listed centre distance
+  double largest_cutoff_ = 0.0;  // largest a_i + a_j + range + skin over radius pairs
   double box_edge_ = 0.0;
   std::size_t builds_ = 0;
 };

@@ -20,7 +20,9 @@ void expect_near(const Vec3& actual, const Vec3& expected, double tol = kTol) {
 }
 
 // x mod L into [0, L).
-double mod_edge(double x) { return x - kEdge * std::floor(x / kEdge); }
+double mod_edge(double x) {
+  return x - kEdge * std::floor(x / kEdge);
+}
 
 class LeesEdwardsBoxAtStrain : public ::testing::TestWithParam<double> {};
 

@@ -15,9 +15,13 @@
 namespace thicken {
 namespace {
 
-double contact_range(double, double) { return 0.0; }
+double contact_range(double, double) {
+  return 0.0;
+}
 // Lubrication-like: reduced gap s < 0.5, i.e. h < 0.5 (a_i + a_j) / 2 (M4).
-double lubrication_range(double ai, double aj) { return 0.25 * (ai + aj); }
+double lubrication_range(double ai, double aj) {
+  return 0.25 * (ai + aj);
+}
 
 struct Sample {
   std::vector<Vec3> position;
@@ -63,14 +67,24 @@ std::string describe_difference(const std::vector<NeighbourPair>& a,
 enum class Mix { bidisperse, monodisperse };
 enum class Range { contact, lubrication };
 
+std::string case_name(const ::testing::TestParamInfo<std::tuple<Mix, Range, double>>& info) {
+  const Mix mix = std::get<0>(info.param);
+  const Range range = std::get<1>(info.param);
+  // Strain 2.718... is the arbitrary non-trivial one (shift 0.718 L); 7.5 gives shift L/2.
+  const long milli = std::lround(1000.0 * std::get<2>(info.param));
+  return std::string(mix == Mix::bidisperse ? "Bidisperse" : "Monodisperse") +
+         (range == Range::contact ? "Contact" : "Lubrication") + "StrainMilli" +
+         std::to_string(milli);
+}
+
 class NeighbourListMatchesBruteForce
     : public ::testing::TestWithParam<std::tuple<Mix, Range, double>> {};
 
 TEST_P(NeighbourListMatchesBruteForce, OnRandomUnwrappedConfigurations) {
   const auto [mix, range_kind, strain] = GetParam();
   const bool bi = mix == Mix::bidisperse;
-  const PairRange range = range_kind == Range::contact ? PairRange(contact_range)
-                                                       : PairRange(lubrication_range);
+  const PairRange range =
+      range_kind == Range::contact ? PairRange(contact_range) : PairRange(lubrication_range);
   const double skin = 0.7;
   // Just above twice the largest cutoff, so ghosts on opposite faces both matter.
   const double largest_cutoff = (bi ? 8.0 : 2.0) + range(bi ? 4.0 : 1.0, bi ? 4.0 : 1.0) + skin;
@@ -88,11 +102,11 @@ TEST_P(NeighbourListMatchesBruteForce, OnRandomUnwrappedConfigurations) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    StrainsAndRanges, NeighbourListMatchesBruteForce,
-    ::testing::Combine(::testing::Values(Mix::bidisperse, Mix::monodisperse),
-                       ::testing::Values(Range::contact, Range::lubrication),
-                       ::testing::Values(0.0, 0.3, 1.0, 7.5, 2.718281828)));
+INSTANTIATE_TEST_SUITE_P(StrainsAndRanges, NeighbourListMatchesBruteForce,
+                         ::testing::Combine(::testing::Values(Mix::bidisperse, Mix::monodisperse),
+                                            ::testing::Values(Range::contact, Range::lubrication),
+                                            ::testing::Values(0.0, 0.3, 1.0, 7.5, 2.718281828)),
+                         case_name);
 
 TEST(NeighbourList, BruteForceDependsOnTheStrain) {
   // Guards the comparison above: a list that ignored the Lees-Edwards shift would differ.
@@ -207,7 +221,8 @@ TEST_F(NeedsRebuild, AffineShearWithinTheSkinKeepsTheListValid) {
   EXPECT_FALSE(list.needs_rebuild(sheared(-small), kStrain - small));
   const auto needed =
       brute_force_pairs(r, sample_.radius, box_, kStrain + small, lubrication_range, 0.0);
-  EXPECT_TRUE(std::includes(list.pairs().begin(), list.pairs().end(), needed.begin(), needed.end()));
+  EXPECT_TRUE(
+      std::includes(list.pairs().begin(), list.pairs().end(), needed.begin(), needed.end()));
   // A strain increment whose shear alone can bring a pair in from beyond the skin.
   const double large = 1.1 * kSkin / kLargestCutoff;
   EXPECT_TRUE(list.needs_rebuild(sheared(large), kStrain + large));

@@ -28,8 +28,8 @@ GeneratedParticles paper_mixture(int count) {
 // Largest overlap over all pairs, by brute force (0 if none).
 double brute_force_largest_overlap(const Configuration& c) {
   const Particles& p = c.particles;
-  const auto touching = brute_force_pairs(p.position, p.radius, c.box, c.strain,
-                                          [](double, double) { return 0.0; }, 0.0);
+  const auto touching = brute_force_pairs(
+      p.position, p.radius, c.box, c.strain, [](double, double) { return 0.0; }, 0.0);
   double worst = 0.0;
   for (const NeighbourPair& pair : touching) {
     const double r = c.box.separation(p.position[pair.i], p.position[pair.j], c.strain).norm();
@@ -142,12 +142,31 @@ TEST(GenerateConfiguration, SameSeedSameConfigurationOtherSeedAnother) {
 }
 
 TEST(GenerateConfiguration, TighterToleranceIsHonoured) {
-  GeneratedParticles params = paper_mixture(300);
-  params.overlap_tolerance = 1e-7;
+  // Dense and monodisperse, where the last overlaps die slowly enough for the tolerance to matter.
+  GeneratedParticles params;
+  params.count = 300;
+  params.volume_fraction = 0.6;
+  params.size_ratio = 1.0;
+  params.small_fraction = 1.0;
+  params.seed = 5;
+  for (double tolerance : {1e-3, 1e-7}) {
+    params.overlap_tolerance = tolerance;
+    GenerationReport report;
+    const Configuration c = generate_configuration(params, &report);
+    const double overlap = brute_force_largest_overlap(c);
+    EXPECT_LT(overlap, tolerance);
+    EXPECT_NEAR(report.largest_overlap, overlap, 1e-12);
+  }
+}
+
+TEST(GenerateConfiguration, PaperMixtureAtPaperSize) {
+  const GeneratedParticles params = paper_mixture(2000);
   GenerationReport report;
   const Configuration c = generate_configuration(params, &report);
-  EXPECT_LT(brute_force_largest_overlap(c), 1e-7);
-  EXPECT_LT(report.largest_overlap, 1e-7);
+  EXPECT_EQ(report.small_count, 1882);
+  EXPECT_EQ(report.large_count, 118);
+  EXPECT_NEAR(c.particles.total_volume() / c.box.volume(), 0.53, 1e-12);
+  EXPECT_LT(brute_force_largest_overlap(c), params.overlap_tolerance);
 }
 
 void expect_input_error(const GeneratedParticles& params, const std::string& key) {
