@@ -9,6 +9,8 @@ void Contributions::reset(std::size_t particles, std::size_t pair_terms) {
   force.assign(particles, Vec3::Zero());
   torque.assign(particles, Vec3::Zero());
   virial.assign(pair_terms, Mat3::Zero());
+  hydrodynamics.clear();
+  hydrodynamics_term.clear();
   contacts = 0;
   largest_overlap = 0.0;
 }
@@ -38,6 +40,11 @@ void accumulate_pair_forces(std::span<const InteractionTerm* const> pair_terms,
     }
     for (std::size_t k = 0; k < pair_terms.size(); ++k) {
       if (!(g.gap < pair_terms[k]->range(g.radius_i, g.radius_j))) continue;
+      if (pair_terms[k]->has_pair_resistance()) {
+        pair_terms[k]->pair_hydrodynamics(g, out.hydrodynamics.emplace_back());
+        out.hydrodynamics_term.push_back(static_cast<std::uint32_t>(k));
+        continue;
+      }
       PairForce f;
       pair_terms[k]->add_pair_force(g, f);
       out.force[p.i] += f.force_on_i;

@@ -156,11 +156,14 @@ CvodeIntegrator::StepResult CvodeIntegrator::step(double t_stop) {
   if (++steps_since_stop_ > settings_.max_steps)
     throw SolverError("CVode", CV_TOO_MUCH_WORK,
                       "more than integrator.max_steps = " + std::to_string(settings_.max_steps) +
-                          " steps before t = " + std::to_string(t_stop) + " (reached t = " +
-                          std::to_string(t_) + "); loosen rtol or raise max_steps");
-  check(CVodeSetStopTime(h_->mem, t_stop), "CVodeSetStopTime");
+                          " steps between outputs (reached t = " + std::to_string(t_) +
+                          "); loosen rtol or raise max_steps");
+  const bool bounded = std::isfinite(t_stop);
+  if (bounded) check(CVodeSetStopTime(h_->mem, t_stop), "CVodeSetStopTime");
   double t_reached = t_;
-  const int flag = CVode(h_->mem, t_stop, h_->y, &t_reached, CV_ONE_STEP);
+  // Without a stop time, tout only tells CVODE the direction of integration.
+  const double tout = bounded ? t_stop : t_ + 1e10 * std::max(1.0, std::abs(t_));
+  const int flag = CVode(h_->mem, tout, h_->y, &t_reached, CV_ONE_STEP);
   if (h_->pending) {
     auto e = h_->pending;
     h_->pending = nullptr;
@@ -175,7 +178,7 @@ CvodeIntegrator::StepResult CvodeIntegrator::step(double t_stop) {
     if (system_.on_roots(t_, y_, root_info_)) restart(t_, y_);
     return StepResult::root;
   }
-  if (flag == CV_TSTOP_RETURN || t_ >= t_stop) {
+  if (bounded && (flag == CV_TSTOP_RETURN || t_ >= t_stop)) {
     steps_since_stop_ = 0;
     return StepResult::reached;
   }

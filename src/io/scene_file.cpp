@@ -332,7 +332,15 @@ class TableReader {
 
 constexpr std::string_view stokes_drag_name = "stokes_drag";
 constexpr std::string_view contact_spring_name = "contact_spring";
+constexpr std::string_view lubrication_name = "lubrication";
 constexpr std::string_view rate_mode_name = "rate";
+constexpr std::string_view stress_mode_name = "stress";
+
+constexpr std::array<std::pair<std::string_view, LinearSolverKind>, 3> linear_solver_names = {{
+    {"ldlt", LinearSolverKind::ldlt},
+    {"cholmod", LinearSolverKind::cholmod},
+    {"cg", LinearSolverKind::cg},
+}};
 
 constexpr std::array<std::pair<std::string_view, IntegrationMethod>, 2> method_names = {{
     {"bdf", IntegrationMethod::bdf},
@@ -388,17 +396,23 @@ ParticleSource parse_particles(const TableReader& top,
 }
 
 Control parse_control(const TableReader& top) {
-  const TableReader t =
-      top.required_table("control", {"mode", "shear_rate"}, "a table [control] with mode");
-  // Only rate control exists so far; stress control (M8) will add a mode and its keys here.
-  Rule<std::string> mode = one_of({rate_mode_name});
-  mode.allowed += " (stress control is not available yet)";
-  t.get<std::string>("mode", mode);
-  return RateControl{t.get<double>("shear_rate", number(above(0.0)))};
+  const TableReader t = top.required_table("control", {"mode", "shear_rate", "shear_stress"},
+                                           "a table [control] with mode");
+  const std::string mode = t.get<std::string>("mode", one_of({rate_mode_name, stress_mode_name}));
+  // Each mode takes its own key and refuses the other's.
+  const bool rate = mode == rate_mode_name;
+  const std::string_view other = rate ? "shear_stress" : "shear_rate";
+  if (t.has(other))
+    t.refuse(other, t.written(other),
+             "absent with mode = \"" + mode + "\" (it takes " +
+                 (rate ? "shear_rate" : "shear_stress") + ")");
+  if (rate) return RateControl{t.get<double>("shear_rate", number(above(0.0)))};
+  return StressControl{t.get<double>("shear_stress", number(above(0.0)))};
 }
 
 std::vector<TermParams> parse_terms(const TableReader& top, const Source& source) {
-  const std::vector<std::string_view> names = {stokes_drag_name, contact_spring_name};
+  const std::vector<std::string_view> names = {stokes_drag_name, contact_spring_name,
+                                               lubrication_name};
   // A missing [terms] is reported as a missing [terms.stokes_drag], the table actually needed.
   const toml::table no_terms;
   const auto present = top.table("terms", names, "term");
@@ -413,6 +427,12 @@ std::vector<TermParams> parse_terms(const TableReader& top, const Source& source
     const ContactSpringParams defaults;
     terms.emplace_back(ContactSpringParams{
         spring->get<double>("normal_stiffness", number(above(0.0)), defaults.normal_stiffness)});
+  }
+  if (const auto lub = t.table(lubrication_name, {"delta", "max_gap"})) {
+    const LubricationParams defaults;
+    terms.emplace_back(
+        LubricationParams{lub->get<double>("delta", number(open(0.0, 1.0)), defaults.delta),
+                          lub->get<double>("max_gap", number(above(0.0)), defaults.max_gap)});
   }
   return terms;
 }
@@ -444,6 +464,21 @@ IntegratorSettings parse_integrator(const TableReader& top) {
                   " (0: the method's maximum)";
   s.max_order = t->get<int>("max_order", order, s.max_order);
   s.max_step = t->get<double>("max_step", number(at_least(0.0)), s.max_step);
+  return s;
+}
+
+ForceBalanceSettings parse_force_balance(const TableReader& top) {
+  const auto t = top.table("force_balance", {"solver", "cg_tolerance", "cg_max_iterations"});
+  ForceBalanceSettings s;
+  if (!t) return s;
+  std::vector<std::string_view> names;
+  for (const auto& [name, kind] : linear_solver_names) names.push_back(name);
+  const std::string solver =
+      t->get<std::string>("solver", one_of(names), std::string(linear_solver_name(s.solver)));
+  for (const auto& [name, kind] : linear_solver_names)
+    if (name == solver) s.solver = kind;
+  s.cg_tolerance = t->get<double>("cg_tolerance", number(open(0.0, 1.0)), s.cg_tolerance);
+  s.cg_max_iterations = t->get<int>("cg_max_iterations", integer(at_least(1)), s.cg_max_iterations);
   return s;
 }
 
@@ -491,8 +526,10 @@ nlohmann::json particles_json(const ParticleSource& source) {
 }
 
 nlohmann::json control_json(const Control& control) {
-  const auto& rate = std::get<RateControl>(control);
-  return {{"mode", std::string(rate_mode_name)}, {"shear_rate", rate.shear_rate}};
+  if (const auto* rate = std::get_if<RateControl>(&control))
+    return {{"mode", std::string(rate_mode_name)}, {"shear_rate", rate->shear_rate}};
+  return {{"mode", std::string(stress_mode_name)},
+          {"shear_stress", std::get<StressControl>(control).shear_stress}};
 }
 
 nlohmann::json terms_json(const std::vector<TermParams>& terms) {
@@ -500,9 +537,11 @@ nlohmann::json terms_json(const std::vector<TermParams>& terms) {
   for (const auto& term : terms) {
     if (std::holds_alternative<StokesDragParams>(term)) {
       out[std::string(stokes_drag_name)] = nlohmann::json::object();
+    } else if (const auto* spring = std::get_if<ContactSpringParams>(&term)) {
+      out[std::string(contact_spring_name)] = {{"normal_stiffness", spring->normal_stiffness}};
     } else {
-      out[std::string(contact_spring_name)] = {
-          {"normal_stiffness", std::get<ContactSpringParams>(term).normal_stiffness}};
+      const auto& lub = std::get<LubricationParams>(term);
+      out[std::string(lubrication_name)] = {{"delta", lub.delta}, {"max_gap", lub.max_gap}};
     }
   }
   return out;
@@ -523,9 +562,10 @@ RunSetup parse_scene(std::string_view text, std::string_view origin,
   }
 
   const Source source{text, origin};
-  const TableReader top(source, root, "",
-                        {"particles", "control", "terms", "neighbours", "integrator", "run"},
-                        "table");
+  const TableReader top(
+      source, root, "",
+      {"particles", "control", "terms", "neighbours", "integrator", "force_balance", "run"},
+      "table");
   RunSetup setup;
   setup.base_directory = base_directory;
   setup.scene.particles = parse_particles(top, base_directory);
@@ -533,6 +573,7 @@ RunSetup parse_scene(std::string_view text, std::string_view origin,
   setup.scene.terms = parse_terms(top, source);
   setup.neighbours = parse_neighbours(top);
   setup.integrator = parse_integrator(top);
+  setup.force_balance = parse_force_balance(top);
   parse_run(top, setup);
   return setup;
 }
@@ -566,6 +607,10 @@ nlohmann::json to_json(const RunSetup& setup) {
         {"max_steps", integrator.max_steps},
         {"max_order", integrator.max_order},
         {"max_step", integrator.max_step}}},
+      {"force_balance",
+       {{"solver", std::string(linear_solver_name(setup.force_balance.solver))},
+        {"cg_tolerance", setup.force_balance.cg_tolerance},
+        {"cg_max_iterations", setup.force_balance.cg_max_iterations}}},
       {"run",
        {{"strain", setup.strain},
         {"output_interval", setup.output.interval},

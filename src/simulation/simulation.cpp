@@ -91,6 +91,19 @@ nlohmann::json solver_json(const IntegratorStatistics& s) {
           {"restarts", s.restarts}};
 }
 
+nlohmann::json force_balance_json(const ResistanceSolverStatistics& s,
+                                  const ForceBalanceSettings& settings) {
+  return {{"solver", linear_solver_name(settings.solver)},
+          {"factorizations", s.factorizations},
+          {"symbolic_analyses", s.symbolic_analyses},
+          {"solves", s.solves},
+          {"cg_iterations", s.cg_iterations},
+          {"matrix_non_zeros", s.matrix_non_zeros},
+          {"factor_non_zeros", s.factor_non_zeros},
+          {"factorize_seconds", s.factorize_seconds},
+          {"solve_seconds", s.solve_seconds}};
+}
+
 }  // namespace
 
 double Progress::seconds_left() const {
@@ -102,17 +115,56 @@ Configuration make_initial_configuration(const RunSetup& setup, nlohmann::json* 
   return std::visit(ConfigurationSource{setup, report}, setup.scene.particles);
 }
 
+namespace {
+
+// The time in [t_lo, t_hi] (the last step) at which the interpolated strain equals target:
+// false position with the Illinois modification on CVODE's interpolant (no right-hand sides).
+double time_at_strain(const CvodeIntegrator& integrator, std::size_t strain_index, double target,
+                      double t_lo, double s_lo, double t_hi, double s_hi,
+                      std::vector<double>& buffer) {
+  if (s_hi == target) return t_hi;
+  int side = 0;
+  for (int it = 0; it < 100 && t_hi - t_lo > 1e-15 * std::max(1.0, std::abs(t_hi)); ++it) {
+    const double t = (s_hi == s_lo) ? 0.5 * (t_lo + t_hi)
+                                    : t_hi - (s_hi - target) * (t_hi - t_lo) / (s_hi - s_lo);
+    integrator.interpolate(std::clamp(t, t_lo, t_hi), buffer);
+    const double s = buffer[strain_index] - target;
+    if (std::abs(s) <= 1e-14 * std::max(1.0, std::abs(target))) return t;
+    if ((s > 0) == (s_hi - target > 0)) {
+      t_hi = t;
+      s_hi = buffer[strain_index];
+      if (side == 1) s_lo = target + 0.5 * (s_lo - target);
+      side = 1;
+    } else {
+      t_lo = t;
+      s_lo = buffer[strain_index];
+      if (side == -1) s_hi = target + 0.5 * (s_hi - target);
+      side = -1;
+    }
+  }
+  return 0.5 * (t_lo + t_hi);
+}
+
+}  // namespace
+
 nlohmann::json run_simulation(const RunSetup& setup, const Configuration& initial,
                               const RunOptions& options, const nlohmann::json& initial_report) {
   const auto wall0 = Clock::now();
   const auto& dir = options.output_directory;
-  SuspensionDynamics system(initial, setup.scene, setup.neighbours);
+  SuspensionDynamics system(initial, setup.scene, setup.neighbours, setup.force_balance);
+  const std::size_t strain_index = system.strain_index();
   std::vector<double> y = system.initial_state();
   CvodeIntegrator integrator(system, setup.integrator, initial.time, y);
 
   const double strain0 = initial.strain;
   const double interval = setup.output.interval;
   const auto outputs = static_cast<long>(std::llround(std::floor(setup.strain / interval + 1e-9)));
+  // Output k is at strain0 + k * interval; the last one exactly at strain0 + strain.
+  auto output_strain = [&](long k) {
+    return k == outputs && std::abs(static_cast<double>(outputs) * interval - setup.strain) < 1e-9
+               ? strain0 + setup.strain
+               : strain0 + static_cast<double>(k) * interval;
+  };
 
   Observation first = system.observe(initial.time, y);
   CsvWriter timeseries(dir / "timeseries.csv", timeseries_columns(first));
@@ -133,8 +185,7 @@ nlohmann::json run_simulation(const RunSetup& setup, const Configuration& initia
   double next_frame = strain0;
   auto maybe_frame = [&](double t, std::span<const double> state) {
     if (traj_interval <= 0.0) return;
-    const double strain = system.strain_at(t);
-    if (strain + 1e-9 < next_frame) return;
+    if (system.strain(state) + 1e-9 < next_frame) return;
     if (!trajectory.is_open()) trajectory.open(dir / "trajectory.xyz");
     write_xyz_frame(trajectory, system.configuration(t, state));
     trajectory.flush();
@@ -143,27 +194,38 @@ nlohmann::json run_simulation(const RunSetup& setup, const Configuration& initia
   };
   maybe_frame(initial.time, y);
 
+  // Step freely and interpolate the outputs: the strain is a state variable (it is the time
+  // integral of a rate that stress control decides), so output times are found on the
+  // interpolant, at no cost in right-hand sides.
   Progress progress{0.0, setup.strain, 0.0};
   auto last_progress = Clock::now();
-  for (long k = 1; k <= outputs; ++k) {
-    const double strain_k =
-        k == outputs && std::abs(static_cast<double>(outputs) * interval - setup.strain) < 1e-9
-            ? strain0 + setup.strain
-            : strain0 + static_cast<double>(k) * interval;
-    const double t_k = system.time_for_strain(strain_k);
-    while (integrator.step(t_k) != CvodeIntegrator::StepResult::reached) {
-      if (options.progress && seconds_since(last_progress) >= options.progress_interval) {
-        progress.strain_done = system.strain_at(integrator.time()) - strain0;
-        progress.wall_seconds = seconds_since(wall0);
-        options.progress(progress);
-        last_progress = Clock::now();
-      }
+  double t_prev = integrator.time(), s_prev = system.strain(integrator.state());
+  double t_last_output = t_prev;
+  for (long k = 1; k <= outputs;) {
+    integrator.step();
+    const double t_now = integrator.time(), s_now = integrator.state()[strain_index];
+    while (k <= outputs && s_now >= output_strain(k)) {
+      const double t_k = time_at_strain(integrator, strain_index, output_strain(k), t_prev, s_prev,
+                                        t_now, s_now, y);
+      integrator.interpolate(t_k, y);
+      y[strain_index] = output_strain(k);  // exact, not within the root tolerance
+      record(system.observe(t_k, y));
+      maybe_frame(t_k, y);
+      integrator.output_reached();
+      t_last_output = t_k;
+      ++k;
     }
-    record(system.observe(integrator.time(), integrator.state()));
-    maybe_frame(integrator.time(), integrator.state());
+    t_prev = t_now;
+    s_prev = s_now;
+    if (options.progress && seconds_since(last_progress) >= options.progress_interval) {
+      progress.strain_done = s_now - strain0;
+      progress.wall_seconds = seconds_since(wall0);
+      options.progress(progress);
+      last_progress = Clock::now();
+    }
   }
-  const double t_end = integrator.time();
-  write_configuration_file(dir / "final.xyz", system.configuration(t_end, integrator.state()));
+  // y holds the state at the last output (strain0 + strain).
+  write_configuration_file(dir / "final.xyz", system.configuration(t_last_output, y));
 
   nlohmann::json summary;
   summary["version"] = std::string(version());
@@ -182,8 +244,11 @@ nlohmann::json run_simulation(const RunSetup& setup, const Configuration& initia
   const auto stats = integrator.statistics();
   summary["solver"] = solver_json(stats);
   summary["solver"]["method"] = setup.integrator.method == IntegrationMethod::bdf ? "bdf" : "adams";
+  if (const auto* ls = system.solver_statistics())
+    summary["force_balance"] = force_balance_json(*ls, setup.force_balance);
   summary["neighbour_builds"] = system.neighbour_builds();
-  summary["final_strain"] = system.strain_at(t_end);
+  summary["final_strain"] = system.strain(y);
+  summary["final_time"] = t_last_output;
   summary["wall_seconds"] = seconds_since(wall0);
   progress.strain_done = setup.strain;
   progress.wall_seconds = summary["wall_seconds"];

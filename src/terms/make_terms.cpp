@@ -1,6 +1,7 @@
 #include "thicken/terms/make_terms.hpp"
 
 #include "thicken/terms/contact_spring.hpp"
+#include "thicken/terms/lubrication.hpp"
 #include "thicken/terms/stokes_drag.hpp"
 
 namespace thicken {
@@ -12,6 +13,9 @@ struct TermFactory {
   }
   std::unique_ptr<InteractionTerm> operator()(const ContactSpringParams& p) const {
     return std::make_unique<ContactSpring>(p);
+  }
+  std::unique_ptr<InteractionTerm> operator()(const LubricationParams& p) const {
+    return std::make_unique<Lubrication>(p);
   }
 };
 

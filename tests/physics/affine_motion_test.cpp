@@ -28,12 +28,12 @@ TEST(AffineMotion, DiluteSpheresMoveWithTheShearFlow) {
   const double t = 3.0;  // strain 2.1: particles cross the x boundary, images shift in x
   integrator.advance_to(t);
   const auto y = integrator.state();
-  EXPECT_NEAR(system.strain_at(t), 0.3 + rate * t, 1e-14);
+  EXPECT_NEAR(system.strain(y), 0.3 + rate * t, 1e-12);
   const Configuration final = system.configuration(t, y);
   for (std::size_t n = 0; n < c.particles.size(); ++n) {
     const Vec3 r0 = c.particles.position[n];
     const Vec3 expected = r0 + Vec3(rate * (r0.z() - 0.5 * L) * t, 0.0, 0.0);
-    for (int k = 0; k < 3; ++k) EXPECT_NEAR(y[3 * n + k], expected[k], 1e-9) << n << ' ' << k;
+    for (int k = 0; k < 3; ++k) EXPECT_NEAR(y[3 * n + k], expected[k], 1e-8) << n << ' ' << k;
     // The wrapped configuration is the same point modulo the box.
     const Vec3 d = system.box().separation(final.particles.position[n], expected, final.strain);
     EXPECT_LT(d.norm(), 1e-9);

@@ -38,7 +38,7 @@ PairRun relax_pair(IntegrationMethod method, double rtol, double ai, double aj, 
     integrator.advance_to(t);
     const auto y = integrator.state();
     const Vec3 ri(y[0], y[1], y[2]), rj(y[3], y[4], y[5]);
-    const double delta = ai + aj - system.box().separation(ri, rj, system.strain_at(t)).norm();
+    const double delta = ai + aj - system.box().separation(ri, rj, system.strain(y)).norm();
     const double exact = delta0 * std::exp(-rate * t);
     run.max_error = std::max(run.max_error, std::abs(delta - exact));
     // The pair stays on the x axis: no spurious transverse motion.

@@ -2,6 +2,7 @@
 // Small fixed-size linear algebra used everywhere: Eigen aliases, so that the
 // physics code reads like the formulas in docs/model.md.
 #include <Eigen/Core>
+#include <Eigen/Geometry>  // cross products
 
 namespace thicken {
 

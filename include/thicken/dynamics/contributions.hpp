@@ -3,6 +3,7 @@
 // every pair term for its force, applies Newton's third law, and accumulates the per-term virial
 // sum r_ij (x) F_ij (M7) and the contact statistics. Written once, for every pair law.
 #include <cstddef>
+#include <cstdint>
 #include <span>
 #include <vector>
 
@@ -11,6 +12,7 @@
 #include "thicken/neighbours/neighbour_list.hpp"
 #include "thicken/scene/particles.hpp"
 #include "thicken/terms/interaction_term.hpp"
+#include "thicken/terms/pair_hydrodynamics.hpp"
 
 namespace thicken {
 
@@ -19,8 +21,10 @@ struct Contributions {
   std::vector<Vec3> torque;  // non-hydrodynamic torque on each particle, F* a
   std::vector<Mat3>
       virial;  // per pair term: sum over pairs of r_ij (x) F_ij (not symmetrised, not / V)
-  std::size_t contacts = 0;      // pairs with h < 0
-  double largest_overlap = 0.0;  // max over pairs of -h, 0 if none
+  std::vector<PairHydrodynamics> hydrodynamics;   // pairs within range of a resistance term
+  std::vector<std::uint32_t> hydrodynamics_term;  // index into pair_terms of each entry above
+  std::size_t contacts = 0;                       // pairs with h < 0
+  double largest_overlap = 0.0;                   // max over pairs of -h, 0 if none
 
   void reset(std::size_t particles, std::size_t pair_terms);
 };
@@ -34,6 +38,7 @@ struct PairInputs {
 };
 
 // Accumulates into out (call out.reset first). When want_virial is false the virial is skipped.
+// Resistance terms (lubrication) add their pair hydrodynamics instead of a force.
 void accumulate_pair_forces(std::span<const InteractionTerm* const> pair_terms,
                             std::span<const NeighbourPair> pairs, const PairInputs& in,
                             bool want_virial, Contributions& out);

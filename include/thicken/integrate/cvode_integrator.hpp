@@ -2,6 +2,7 @@
 // SUNDIALS CVODE (6.4) behind RAII handles. Every SUNDIALS return code is checked and a failure
 // becomes a SolverError naming the call. Statistics accumulate across restarts (CVodeReInit
 // resets CVODE's own counters).
+#include <limits>
 #include <memory>
 #include <span>
 #include <vector>
@@ -34,16 +35,20 @@ class CvodeIntegrator {
 
   enum class StepResult { step, root, reached };
 
-  // One internal step towards t_stop (never past it). After StepResult::root the system's
-  // on_roots has been applied and the integrator restarted if it asked for it. More than
-  // settings.max_steps steps without reaching a stop time is a SolverError (too much work).
-  StepResult step(double t_stop);
+  // One internal step towards t_stop (never past it; an infinite t_stop means no stop time, the
+  // caller interpolates). After StepResult::root the system's on_roots has been applied and the
+  // integrator restarted if it asked for it. More than settings.max_steps steps without reaching a
+  // stop time or a call of output_reached() is a SolverError (too much work).
+  StepResult step(double t_stop = std::numeric_limits<double>::infinity());
+  // Tells the integrator an output was reached: resets the step budget of settings.max_steps.
+  void output_reached() { steps_since_stop_ = 0; }
   // Steps until t_stop is reached exactly (handling roots on the way).
   void advance_to(double t_stop);
 
   double time() const { return t_; }
   std::span<const double> state() const { return y_; }
-  // Interpolated solution at t in the last step's interval (CVodeGetDky).
+  // Interpolated solution at t in the last step's interval [time() - last_step(), time()]
+  // (CVodeGetDky).
   void interpolate(double t, std::span<double> y) const;
 
   // Restarts from (t, y): history dropped, order 1; keeps the last step size as first guess.

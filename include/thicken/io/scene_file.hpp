@@ -8,6 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "thicken/dynamics/resistance_solver.hpp"
 #include "thicken/integrate/integrator_settings.hpp"
 #include "thicken/io/output_settings.hpp"
 #include "thicken/neighbours/neighbour_list.hpp"
@@ -21,6 +22,7 @@ struct RunSetup {
   Scene scene;
   NeighbourSettings neighbours;
   IntegratorSettings integrator;
+  ForceBalanceSettings force_balance;
   double strain = 1.0;  // strain to shear by in this run, > 0
   OutputSettings output;
   StrainWindow average;  // steady-state window, within [0, strain] of this run's strain axis

@@ -32,7 +32,13 @@ struct RateControl {
   double shear_rate = 1.0;
 };
 
-using Control = std::variant<RateControl>;
+// Stress control (M8): gamma_dot chosen at every right-hand side so that sigma_xz equals the
+// target; the strain is then a state variable.
+struct StressControl {
+  double shear_stress = 1.0;  // target sigma_xz in sigma0 units, > 0
+};
+
+using Control = std::variant<RateControl, StressControl>;
 
 // Stokes drag on each sphere (M3): 6 pi eta0 a (force) and 8 pi eta0 a^3 (torque). No parameters.
 struct StokesDragParams {};
@@ -42,7 +48,14 @@ struct ContactSpringParams {
   double normal_stiffness = 1e4;  // k_n in F*/a, > 0; the same for every pair
 };
 
-using TermParams = std::variant<StokesDragParams, ContactSpringParams>;
+// Pairwise lubrication (M4): leading-order Jeffrey-Onishi resistances for unequal spheres,
+// regularised by delta and acting for reduced gaps s < max_gap; in contact the gap is clamped to 0.
+struct LubricationParams {
+  double delta = 1e-3;   // regularisation of 1/s and log(1/s), in (0, 1)
+  double max_gap = 0.5;  // cutoff s_max on the reduced gap s = 2h/(a_i+a_j), > 0
+};
+
+using TermParams = std::variant<StokesDragParams, ContactSpringParams, LubricationParams>;
 
 struct Scene {
   ParticleSource particles = GeneratedParticles{};

@@ -7,6 +7,7 @@
 #include <string_view>
 
 #include "thicken/terms/pair_geometry.hpp"
+#include "thicken/terms/pair_hydrodynamics.hpp"
 
 namespace thicken {
 
@@ -23,6 +24,17 @@ class InteractionTerm {
   virtual bool is_pair_term() const { return false; }
   virtual double range(double /*radius_i*/, double /*radius_j*/) const { return 0.0; }
   virtual void add_pair_force(const PairGeometry& /*pair*/, PairForce& /*out*/) const {}
+
+  // Terms with a pair resistance (lubrication) add blocks to R_FU, forcing R_FE : E and a stresslet
+  // (M3, M7) for pairs with h < range; they exert no direct force.
+  virtual bool has_pair_resistance() const { return false; }
+  virtual void pair_hydrodynamics(const PairGeometry& /*pair*/, PairHydrodynamics& /*out*/) const {}
+  // The pair's stresslet S_i + S_j for non-affine velocities (U - U_inf, Omega - Omega_inf) of i
+  // and j and rate of strain E.
+  virtual Mat3 pair_stresslet(const PairHydrodynamics& /*pair*/, const Vec6& /*velocity_i*/,
+                              const Vec6& /*velocity_j*/, const Mat3& /*strain_rate*/) const {
+    return Mat3::Zero();
+  }
 
   // Terms with a one-body resistance (Stokes drag) add to the diagonal of R_FU (M3).
   virtual bool has_diagonal_resistance() const { return false; }

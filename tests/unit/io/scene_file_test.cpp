@@ -226,9 +226,9 @@ TEST(SceneFile, RefusesUnknownKeys) {
 
 TEST(SceneFile, UnknownTermErrorListsTheKnownTerms) {
   const std::string text =
-      modified("[terms.stokes_drag]\n", "[terms.stokes_drag]\n[terms.lubrication]\n");
-  EXPECT_TRUE(refused(text, "terms.lubrication", "(a table)"));
-  EXPECT_NE(error_message(text).find("stokes_drag, contact_spring"), std::string::npos)
+      modified("[terms.stokes_drag]\n", "[terms.stokes_drag]\n[terms.electrostatic]\n");
+  EXPECT_TRUE(refused(text, "terms.electrostatic", "(a table)"));
+  EXPECT_NE(error_message(text).find("stokes_drag, contact_spring, lubrication"), std::string::npos)
       << error_message(text);
 }
 
@@ -280,7 +280,17 @@ TEST(SceneFile, RefusesOutOfRangeValues) {
                       "particles.overlap_tolerance", "0.0"));
   EXPECT_TRUE(refused(modified("shear_rate = 0.5", "shear_rate = 0"), "control.shear_rate", "0"));
   EXPECT_TRUE(
-      refused(modified("mode = \"rate\"", "mode = \"stress\""), "control.mode", "\"stress\""));
+      refused(modified("mode = \"rate\"", "mode = \"strain\""), "control.mode", "\"strain\""));
+  // Each control mode refuses the other mode's key, and requires its own.
+  EXPECT_TRUE(
+      refused(modified("mode = \"rate\"", "mode = \"stress\""), "control.shear_rate", "0.5"));
+  EXPECT_TRUE(refused(modified("mode = \"rate\"\nshear_rate = 0.5", "mode = \"stress\""),
+                      "control.shear_stress", "(missing)"));
+  EXPECT_TRUE(refused(modified("shear_rate = 0.5", "shear_rate = 0.5\nshear_stress = 2"),
+                      "control.shear_stress", "2"));
+  EXPECT_TRUE(
+      refused(modified("mode = \"rate\"\nshear_rate = 0.5", "mode = \"stress\"\nshear_stress = -1"),
+              "control.shear_stress", "-1"));
   EXPECT_TRUE(refused(modified("skin = 0.5", "skin = 0"), "neighbours.skin", "0"));
   EXPECT_TRUE(refused(modified("method = \"adams\"", "method = \"euler\""), "integrator.method",
                       "\"euler\""));
@@ -401,6 +411,77 @@ TEST(SceneFile, JsonEchoOfAFileSource) {
   const std::string text = modified(generator_keys, "file = \"start.xyz\"\n");
   EXPECT_EQ(to_json(parse_scene(text, "t", "/d"))["particles"],
             nlohmann::json({{"file", "/d/start.xyz"}}));
+}
+
+}  // namespace
+}  // namespace thicken
+
+namespace thicken {
+namespace {
+
+TEST(SceneFile, StressControlLubricationAndForceBalanceParse) {
+  const std::string text = R"(
+[particles]
+count = 100
+volume_fraction = 0.5
+[control]
+mode = "stress"
+shear_stress = 3.5
+[terms.stokes_drag]
+[terms.lubrication]
+delta = 1e-4
+max_gap = 0.3
+[force_balance]
+solver = "cg"
+cg_tolerance = 1e-10
+[run]
+strain = 1
+)";
+  const RunSetup s = parse_scene(text, "test.toml");
+  ASSERT_TRUE(std::holds_alternative<StressControl>(s.scene.control));
+  EXPECT_EQ(std::get<StressControl>(s.scene.control).shear_stress, 3.5);
+  ASSERT_EQ(s.scene.terms.size(), 2u);
+  const auto& lub = std::get<LubricationParams>(s.scene.terms[1]);
+  EXPECT_EQ(lub.delta, 1e-4);
+  EXPECT_EQ(lub.max_gap, 0.3);
+  EXPECT_EQ(s.force_balance.solver, LinearSolverKind::cg);
+  EXPECT_EQ(s.force_balance.cg_tolerance, 1e-10);
+  const auto json = to_json(s);
+  EXPECT_EQ(json["control"]["mode"], "stress");
+  EXPECT_EQ(json["terms"]["lubrication"]["delta"], 1e-4);
+  EXPECT_EQ(json["force_balance"]["solver"], "cg");
+}
+
+TEST(SceneFile, RefusesBadLubricationAndForceBalanceValues) {
+  const std::string base = R"(
+[particles]
+count = 100
+volume_fraction = 0.5
+[control]
+mode = "stress"
+shear_stress = 3.5
+[terms.stokes_drag]
+[terms.lubrication]
+delta = 1e-3
+[force_balance]
+solver = "ldlt"
+[run]
+strain = 1
+)";
+  auto with = [&](const std::string& from, const std::string& to) {
+    std::string t = base;
+    t.replace(t.find(from), from.size(), to);
+    return t;
+  };
+  EXPECT_TRUE(refused(with("delta = 1e-3", "delta = 0"), "terms.lubrication.delta", "0"));
+  EXPECT_TRUE(refused(with("delta = 1e-3", "delta = 1e-3\nmax_gap = -1"),
+                      "terms.lubrication.max_gap", "-1"));
+  EXPECT_TRUE(
+      refused(with("delta = 1e-3", "delta = 1e-3\nrange = 1"), "terms.lubrication.range", "1"));
+  EXPECT_TRUE(
+      refused(with("solver = \"ldlt\"", "solver = \"lu\""), "force_balance.solver", "\"lu\""));
+  EXPECT_TRUE(
+      refused(with("solver = \"ldlt\"", "cg_tolerance = 2"), "force_balance.cg_tolerance", "2"));
 }
 
 }  // namespace

@@ -1,0 +1,55 @@
+#pragma once
+// Solvers for R_FU x = b (M3), R symmetric positive definite. Three are offered so that they can be
+// measured against each other on real configurations (docs/performance.md):
+//   ldlt    Eigen's SimplicialLDLT (AMD ordering); symbolic analysis reused while the pattern holds
+//   cholmod CHOLMOD's supernodal Cholesky through Eigen's CholmodSupport; same reuse
+//   cg      conjugate gradient, block-Jacobi (6x6) preconditioned, matrix-free over the blocks,
+//           warm-started from the previous solution of the same right-hand side slot
+#include <cstddef>
+#include <memory>
+#include <string_view>
+
+#include <Eigen/Core>
+
+#include "thicken/dynamics/resistance_matrix.hpp"
+
+namespace thicken {
+
+enum class LinearSolverKind { ldlt, cholmod, cg };
+
+struct ForceBalanceSettings {
+  LinearSolverKind solver = LinearSolverKind::ldlt;
+  double cg_tolerance = 1e-12;    // relative residual |R x - b| / |b| at which CG stops, in (0, 1)
+  int cg_max_iterations = 10000;  // >= 1
+};
+
+struct ResistanceSolverStatistics {
+  long factorizations = 0;     // numeric factorisations (or preconditioner setups for cg)
+  long symbolic_analyses = 0;  // pattern analyses (direct solvers)
+  long solves = 0;
+  long cg_iterations = 0;
+  std::size_t matrix_non_zeros = 0;  // of the last matrix (full symmetric count)
+  std::size_t factor_non_zeros = 0;  // of the last factor (direct solvers)
+  double factorize_seconds = 0.0;
+  double solve_seconds = 0.0;
+};
+
+class ResistanceSolver {
+ public:
+  virtual ~ResistanceSolver() = default;
+  virtual std::string_view name() const = 0;
+  // Prepares solves with matrix r (kept by reference until the next factorize).
+  virtual void factorize(const ResistanceMatrix& r) = 0;
+  // x = R^-1 b. slot names an independent right-hand side (0, 1, ...) whose last solution warm
+  // starts an iterative solver.
+  virtual void solve(const Eigen::VectorXd& b, Eigen::VectorXd& x, int slot = 0) = 0;
+  const ResistanceSolverStatistics& statistics() const { return stats_; }
+
+ protected:
+  ResistanceSolverStatistics stats_;
+};
+
+std::unique_ptr<ResistanceSolver> make_resistance_solver(const ForceBalanceSettings& settings);
+std::string_view linear_solver_name(LinearSolverKind kind);
+
+}  // namespace thicken

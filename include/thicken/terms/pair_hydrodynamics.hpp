@@ -1,0 +1,26 @@
+#pragma once
+// What a resistance term (lubrication) says about one pair: its blocks of R_FU, its R_FE : E
+// forcing per unit shear rate, and what it needs to evaluate the pair's stresslet later.
+#include <cstdint>
+
+#include "thicken/terms/lubrication_functions.hpp"
+
+namespace thicken {
+
+struct PairHydrodynamics {
+  std::uint32_t i = 0;
+  std::uint32_t j = 0;
+  Vec3 normal = Vec3::Zero();  // from i to j
+  LubricationCoefficients coefficients;
+  PairResistance resistance;
+  StrainCoupling unit_strain;  // R_FE : E_hat for unit simple shear (E_xz = E_zx = 1/2)
+};
+
+// The rate of strain of unit simple shear (M1): E_xz = E_zx = 1/2.
+inline Mat3 unit_shear_strain() {
+  Mat3 e = Mat3::Zero();
+  e(kFlow, kGradient) = e(kGradient, kFlow) = 0.5;
+  return e;
+}
+
+}  // namespace thicken

@@ -1,0 +1,186 @@
+#include "thicken/dynamics/resistance_solver.hpp"
+
+#include <Eigen/Cholesky>
+#include <Eigen/CholmodSupport>
+#include <Eigen/SparseCholesky>
+
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "thicken/core/error.hpp"
+
+namespace thicken {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+// Same sparsity pattern as last time? Then the symbolic analysis (ordering, elimination tree)
+// can be reused and only the numeric factorisation is redone.
+bool same_pattern(const Eigen::SparseMatrix<double>& a, const std::vector<Eigen::Index>& outer,
+                  const std::vector<Eigen::Index>& inner) {
+  if (static_cast<std::size_t>(a.outerSize() + 1) != outer.size() ||
+      static_cast<std::size_t>(a.nonZeros()) != inner.size())
+    return false;
+  return std::equal(outer.begin(), outer.end(), a.outerIndexPtr()) &&
+         std::equal(inner.begin(), inner.end(), a.innerIndexPtr());
+}
+
+template <class Factorization>
+class DirectSolver final : public ResistanceSolver {
+ public:
+  explicit DirectSolver(std::string_view name) : name_(name) {}
+  std::string_view name() const override { return name_; }
+
+  void factorize(const ResistanceMatrix& r) override {
+    const auto t0 = Clock::now();
+    r.lower_triangle(lower_);
+    if (!same_pattern(lower_, outer_, inner_)) {
+      factorization_.analyzePattern(lower_.template selfadjointView<Eigen::Lower>());
+      outer_.assign(lower_.outerIndexPtr(), lower_.outerIndexPtr() + lower_.outerSize() + 1);
+      inner_.assign(lower_.innerIndexPtr(), lower_.innerIndexPtr() + lower_.nonZeros());
+      ++stats_.symbolic_analyses;
+    }
+    factorization_.factorize(lower_.template selfadjointView<Eigen::Lower>());
+    if (factorization_.info() != Eigen::Success)
+      throw Error(std::string(name_) +
+                  ": factorisation of the resistance matrix failed (not positive definite?)");
+    ++stats_.factorizations;
+    stats_.matrix_non_zeros = r.non_zeros();
+    stats_.factor_non_zeros = factor_non_zeros();
+    stats_.factorize_seconds += seconds_since(t0);
+  }
+
+  void solve(const Eigen::VectorXd& b, Eigen::VectorXd& x, int) override {
+    const auto t0 = Clock::now();
+    x = factorization_.solve(b);
+    if (factorization_.info() != Eigen::Success) throw Error(std::string(name_) + ": solve failed");
+    ++stats_.solves;
+    stats_.solve_seconds += seconds_since(t0);
+  }
+
+ private:
+  std::size_t factor_non_zeros() const {
+    if constexpr (requires { factorization_.matrixL(); }) {
+      return static_cast<std::size_t>(factorization_.matrixL().nestedExpression().nonZeros());
+    } else {
+      // CHOLMOD's analysis records the factor's non-zero count in its common block.
+      return static_cast<std::size_t>(const_cast<Factorization&>(factorization_).cholmod().lnz);
+    }
+  }
+
+  std::string_view name_;
+  Factorization factorization_;
+  Eigen::SparseMatrix<double> lower_;
+  std::vector<Eigen::Index> outer_, inner_;
+};
+
+// Block-Jacobi preconditioned conjugate gradient on the block matrix itself.
+class ConjugateGradient final : public ResistanceSolver {
+ public:
+  explicit ConjugateGradient(const ForceBalanceSettings& s) : settings_(s) {}
+  std::string_view name() const override { return "cg"; }
+
+  void factorize(const ResistanceMatrix& r) override {
+    const auto t0 = Clock::now();
+    matrix_ = &r;
+    inverse_diagonal_.resize(r.particles());
+    for (std::size_t p = 0; p < r.particles(); ++p)
+      inverse_diagonal_[p] = r.diagonal()[p].llt().solve(Mat6::Identity());
+    ++stats_.factorizations;
+    stats_.matrix_non_zeros = r.non_zeros();
+    stats_.factorize_seconds += seconds_since(t0);
+  }
+
+  void solve(const Eigen::VectorXd& b, Eigen::VectorXd& x, int slot) override {
+    const auto t0 = Clock::now();
+    const auto n = b.size();
+    if (static_cast<std::size_t>(slot) >= last_.size()) last_.resize(slot + 1);
+    Eigen::VectorXd& guess = last_[slot];
+    if (guess.size() != n) {
+      guess.resize(n);
+      precondition(b, guess);  // a first guess as good as the diagonal allows
+    }
+    x = guess;
+    const double b_norm = b.norm();
+    if (b_norm == 0.0) {
+      x.setZero();
+      guess = x;
+      ++stats_.solves;
+      return;
+    }
+    matrix_->multiply(x, q_);
+    r_ = b - q_;
+    precondition(r_, z_);
+    p_ = z_;
+    double rz = r_.dot(z_);
+    int it = 0;
+    const double target = settings_.cg_tolerance * b_norm;
+    while (r_.norm() > target) {
+      if (++it > settings_.cg_max_iterations)
+        throw Error("cg: no convergence to force_balance.cg_tolerance = " +
+                    std::to_string(settings_.cg_tolerance) + " in " +
+                    std::to_string(settings_.cg_max_iterations) + " iterations");
+      matrix_->multiply(p_, q_);
+      const double alpha = rz / p_.dot(q_);
+      x.noalias() += alpha * p_;
+      r_.noalias() -= alpha * q_;
+      precondition(r_, z_);
+      const double rz_new = r_.dot(z_);
+      p_ = z_ + (rz_new / rz) * p_;
+      rz = rz_new;
+    }
+    stats_.cg_iterations += it;
+    ++stats_.solves;
+    guess = x;
+    stats_.solve_seconds += seconds_since(t0);
+  }
+
+ private:
+  void precondition(const Eigen::VectorXd& r, Eigen::VectorXd& z) const {
+    z.resize(r.size());
+    for (std::size_t p = 0; p < inverse_diagonal_.size(); ++p)
+      z.segment<6>(6 * p).noalias() = inverse_diagonal_[p] * r.segment<6>(6 * p);
+  }
+
+  ForceBalanceSettings settings_;
+  const ResistanceMatrix* matrix_ = nullptr;
+  std::vector<Mat6> inverse_diagonal_;
+  std::vector<Eigen::VectorXd> last_;
+  Eigen::VectorXd r_, z_, p_, q_;
+};
+
+}  // namespace
+
+std::string_view linear_solver_name(LinearSolverKind kind) {
+  switch (kind) {
+    case LinearSolverKind::ldlt:
+      return "ldlt";
+    case LinearSolverKind::cholmod:
+      return "cholmod";
+    case LinearSolverKind::cg:
+      return "cg";
+  }
+  return "unknown";
+}
+
+std::unique_ptr<ResistanceSolver> make_resistance_solver(const ForceBalanceSettings& settings) {
+  using Lower = Eigen::SparseMatrix<double>;
+  switch (settings.solver) {
+    case LinearSolverKind::ldlt:
+      return std::make_unique<DirectSolver<Eigen::SimplicialLDLT<Lower, Eigen::Lower>>>("ldlt");
+    case LinearSolverKind::cholmod:
+      return std::make_unique<DirectSolver<Eigen::CholmodSupernodalLLT<Lower, Eigen::Lower>>>(
+          "cholmod");
+    case LinearSolverKind::cg:
+      return std::make_unique<ConjugateGradient>(settings);
+  }
+  throw Error("unknown linear solver");
+}
+
+}  // namespace thicken

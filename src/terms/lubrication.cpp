@@ -1,0 +1,21 @@
+#include "thicken/terms/lubrication.hpp"
+
+namespace thicken {
+
+void Lubrication::pair_hydrodynamics(const PairGeometry& pair, PairHydrodynamics& out) const {
+  out.i = pair.i;
+  out.j = pair.j;
+  out.normal = pair.normal;
+  out.coefficients =
+      lubrication_coefficients(pair.radius_i, pair.radius_j, pair.reduced_gap(), params_.delta);
+  out.resistance = pair_resistance(out.coefficients, pair.normal);
+  out.unit_strain = strain_coupling(out.coefficients, pair.normal, unit_shear_strain());
+}
+
+Mat3 Lubrication::pair_stresslet(const PairHydrodynamics& pair, const Vec6& velocity_i,
+                                 const Vec6& velocity_j, const Mat3& strain_rate) const {
+  return thicken::pair_stresslet(pair.coefficients, pair.normal, velocity_i, velocity_j,
+                                 strain_rate);
+}
+
+}  // namespace thicken

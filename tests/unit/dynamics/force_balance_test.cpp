@@ -1,0 +1,208 @@
+// The assembled force balance (M3) with lubrication: R_FU symmetric positive definite on dense
+// random configurations, the three linear solvers agree, and stress control (M8) is exact.
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+
+#include "thicken/core/units.hpp"
+#include "thicken/dynamics/contributions.hpp"
+#include "thicken/dynamics/resistance_matrix.hpp"
+#include "thicken/dynamics/resistance_solver.hpp"
+#include "thicken/dynamics/suspension_dynamics.hpp"
+#include "thicken/integrate/cvode_integrator.hpp"
+#include "thicken/scene/initial_configuration.hpp"
+#include "thicken/terms/lubrication.hpp"
+#include "thicken/terms/stokes_drag.hpp"
+
+namespace thicken {
+namespace {
+
+Configuration dense_configuration(int count, double size_ratio, std::uint64_t seed) {
+  GeneratedParticles g;
+  g.count = count;
+  g.volume_fraction = 0.55;
+  g.size_ratio = size_ratio;
+  g.small_fraction = 0.5;
+  g.seed = seed;
+  return generate_configuration(g);
+}
+
+// R_FU of a configuration with drag and lubrication, as the dynamics assembles it.
+ResistanceMatrix assemble(const Configuration& c, double strain) {
+  const Lubrication lub(LubricationParams{});
+  const InteractionTerm* terms[] = {&lub};
+  NeighbourList list(NeighbourSettings{0.5},
+                     [&](double ai, double aj) { return lub.range(ai, aj); });
+  list.build(c.particles.position, c.particles.radius, c.box, strain);
+  Contributions out;
+  out.reset(c.particles.size(), 1);
+  accumulate_pair_forces(
+      terms, list.pairs(),
+      {c.particles.position, c.particles.radius, c.particles.species, &c.box, strain}, false, out);
+  std::vector<double> t(c.particles.size(), 0.0), r(c.particles.size(), 0.0);
+  StokesDrag().add_diagonal_resistance(c.particles.radius, t, r);
+  ResistanceMatrix m;
+  m.reset(t, r);
+  for (const auto& h : out.hydrodynamics) m.add_pair(h.i, h.j, h.resistance);
+  return m;
+}
+
+Eigen::MatrixXd dense(const ResistanceMatrix& m) {
+  const auto n = static_cast<Eigen::Index>(m.dimension());
+  Eigen::MatrixXd d(n, n);
+  Eigen::VectorXd e = Eigen::VectorXd::Zero(n), col;
+  for (Eigen::Index k = 0; k < n; ++k) {
+    e[k] = 1.0;
+    m.multiply(e, col);
+    d.col(k) = col;
+    e[k] = 0.0;
+  }
+  return d;
+}
+
+TEST(ForceBalance, ResistanceIsSymmetricPositiveDefiniteOnDenseConfigurations) {
+  for (std::uint64_t seed : {1u, 2u, 3u}) {
+    const Configuration c = dense_configuration(150, 0.5, seed);
+    const ResistanceMatrix m = assemble(c, 0.37 * static_cast<double>(seed));
+    ASSERT_GT(m.off_diagonal().size(), 40u);  // dense: many lubricated pairs
+    const Eigen::MatrixXd d = dense(m);
+    EXPECT_LT((d - d.transpose()).norm(), 1e-12 * d.norm());
+    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(d);
+    EXPECT_GT(eig.eigenvalues().minCoeff(), 0.0);
+    // The sparse lower triangle is the same matrix.
+    Eigen::SparseMatrix<double> lower;
+    m.lower_triangle(lower);
+    const Eigen::MatrixXd from_sparse = Eigen::MatrixXd(
+        lower.selfadjointView<Eigen::Lower>() * Eigen::MatrixXd::Identity(d.rows(), d.cols()));
+    EXPECT_LT((from_sparse - d).norm(), 1e-12 * d.norm());
+  }
+}
+
+TEST(ForceBalance, LinearSolversAgreeWithADenseSolve) {
+  const Configuration c = dense_configuration(150, 0.5, 5);
+  const ResistanceMatrix m = assemble(c, 0.2);
+  const Eigen::MatrixXd d = dense(m);
+  const Eigen::VectorXd b = Eigen::VectorXd::Random(d.rows());
+  const Eigen::VectorXd reference = d.llt().solve(b);
+  for (auto kind : {LinearSolverKind::ldlt, LinearSolverKind::cholmod, LinearSolverKind::cg}) {
+    ForceBalanceSettings s;
+    s.solver = kind;
+    auto solver = make_resistance_solver(s);
+    solver->factorize(m);
+    Eigen::VectorXd x;
+    solver->solve(b, x);
+    EXPECT_LT((x - reference).norm(), 1e-9 * reference.norm()) << linear_solver_name(kind);
+    // A second solve (warm-started for cg) gives the same answer.
+    solver->solve(b, x);
+    EXPECT_LT((x - reference).norm(), 1e-9 * reference.norm()) << linear_solver_name(kind);
+  }
+}
+
+Scene lubricated_scene(const Control& control) {
+  Scene scene;
+  scene.control = control;
+  scene.terms = {StokesDragParams{}, ContactSpringParams{1e4}, LubricationParams{}};
+  return scene;
+}
+
+TEST(ForceBalance, StressControlHitsTheTargetAndRateControlAtThatRateAgrees) {
+  const Configuration c = dense_configuration(120, 0.5, 7);
+  const double target = 2.5;  // sigma_xz / sigma0
+  SuspensionDynamics stress(c, lubricated_scene(StressControl{target}), NeighbourSettings{0.5});
+  IntegratorSettings settings;
+  settings.rtol = 1e-6;
+  CvodeIntegrator integrator(stress, settings, 0.0, stress.initial_state());
+  for (double t : {0.0, 0.05, 0.1}) {
+    integrator.advance_to(t);
+    const auto y = integrator.state();
+    const Observation o = stress.observe(t, y);
+    EXPECT_NEAR(o.total_stress(0, 2), target, 1e-10 * target) << "t = " << t;
+    ASSERT_GT(o.shear_rate, 0.0);
+    // The same configuration under rate control at the rate stress control chose.
+    Configuration same = stress.configuration(t, y);
+    SuspensionDynamics rate(same, lubricated_scene(RateControl{o.shear_rate}),
+                            NeighbourSettings{0.5});
+    const Observation r = rate.observe(t, rate.initial_state());
+    EXPECT_NEAR(r.total_stress(0, 2), target, 1e-8 * target);
+    for (std::size_t k = 0; k < o.stress_parts.size(); ++k)
+      EXPECT_NEAR(r.stress_parts[k].stress(0, 2), o.stress_parts[k].stress(0, 2), 1e-8 * target)
+          << o.stress_parts[k].name;
+    // The strain advances at the chosen rate.
+    std::vector<double> ydot(stress.dimension());
+    stress.rhs(t, y, ydot);
+    EXPECT_DOUBLE_EQ(ydot[stress.strain_index()], o.shear_rate);
+  }
+}
+
+TEST(ForceBalance, StressControlWithDragOnly) {
+  const Configuration c = dense_configuration(120, 0.5, 8);
+  Scene scene;
+  scene.control = StressControl{0.7};
+  scene.terms = {StokesDragParams{}, ContactSpringParams{1e3}};
+  SuspensionDynamics system(c, scene, NeighbourSettings{0.5});
+  EXPECT_FALSE(system.has_resistance_terms());
+  const Observation o = system.observe(0.0, system.initial_state());
+  EXPECT_NEAR(o.total_stress(0, 2), 0.7, 1e-12);
+}
+
+TEST(ForceBalance, StressPartsAddUpWithLubrication) {
+  const Configuration c = dense_configuration(120, 0.5, 9);
+  SuspensionDynamics system(c, lubricated_scene(RateControl{0.3}), NeighbourSettings{0.5});
+  const Observation o = system.observe(0.0, system.initial_state());
+  ASSERT_EQ(o.stress_parts.size(), 3u);
+  EXPECT_EQ(o.stress_parts[2].name, "hydrodynamic");
+  Mat3 sum = Mat3::Zero();
+  for (const auto& p : o.stress_parts) sum += p.stress;
+  EXPECT_LT((sum - o.total_stress).norm(), 1e-12 * o.total_stress.norm());
+  // Lubrication dissipates: the hydrodynamic part raises the shear stress above the solvent's.
+  EXPECT_GT(o.stress_parts[2].stress(0, 2), 0.0);
+}
+
+// Two spheres stacked along the gradient direction z, sheared: the system's velocities equal an
+// independent dense solve of (drag + pair blocks) dU = gamma_dot R_FE : E_hat.
+TEST(ForceBalance, TwoSpheresShearedAlongTheGradientMatchADenseSolve) {
+  for (double aj : {1.0, 4.0}) {
+    const double L = 30.0, gap = 0.02, rate = 0.8;
+    Configuration c{Particles{}, LeesEdwardsBox(L), 0.0, 0.0};
+    c.particles.add(Vec3(10.0, 10.0, 10.0), 1.0, Species::small);
+    c.particles.add(Vec3(10.0, 10.0, 10.0 + 1.0 + aj + gap), aj,
+                    aj > 1 ? Species::large : Species::small);
+    Scene scene;
+    scene.control = RateControl{rate};
+    scene.terms = {StokesDragParams{}, LubricationParams{}};
+    SuspensionDynamics system(c, scene, NeighbourSettings{0.5});
+    std::vector<double> ydot(system.dimension());
+    const auto y = system.initial_state();
+    system.rhs(0.0, y, ydot);
+
+    const auto co = lubrication_coefficients(1.0, aj, 2.0 * gap / (1.0 + aj), 1e-3);
+    const Vec3 n(0, 0, 1);
+    const PairResistance pr = pair_resistance(co, n);
+    Eigen::Matrix<double, 12, 12> r = Eigen::Matrix<double, 12, 12>::Zero();
+    r.topLeftCorner<6, 6>() = pr.ii;
+    r.topRightCorner<6, 6>() = pr.ij;
+    r.bottomLeftCorner<6, 6>() = pr.ij.transpose();
+    r.bottomRightCorner<6, 6>() = pr.jj;
+    const double a[2] = {1.0, aj};
+    for (int k = 0; k < 2; ++k) {
+      for (int d = 0; d < 3; ++d) r(6 * k + d, 6 * k + d) += a[k];
+      for (int d = 3; d < 6; ++d) r(6 * k + d, 6 * k + d) += 4.0 / 3.0 * a[k] * a[k] * a[k];
+    }
+    const StrainCoupling sc = strain_coupling(co, n, rate * unit_shear_strain());
+    Eigen::Matrix<double, 12, 1> f;
+    f << sc.on_i, sc.on_j;
+    const Eigen::Matrix<double, 12, 1> du = r.ldlt().solve(f);
+    for (int k = 0; k < 2; ++k) {
+      const Vec3 affine = system.box().affine_velocity(c.particles.position[k], rate);
+      for (int d = 0; d < 3; ++d)
+        EXPECT_NEAR(ydot[3 * k + d], affine[d] + du[6 * k + d], 1e-12) << aj << ' ' << k << d;
+    }
+    // Lubrication drags the spheres along each other: the relative x velocity is below affine.
+    const double relative = ydot[3] - ydot[0];
+    EXPECT_LT(relative, rate * (1.0 + aj + gap));
+    EXPECT_GT(relative, 0.0);
+  }
+}
+
+}  // namespace
+}  // namespace thicken
