@@ -12,6 +12,7 @@ void Contributions::reset(std::size_t particles, std::size_t pair_terms) {
   hydrodynamics.clear();
   hydrodynamics_term.clear();
   contacts = 0;
+  contacts_by_type = {};
   largest_overlap = 0.0;
 }
 
@@ -36,6 +37,7 @@ void accumulate_pair_forces(std::span<const InteractionTerm* const> pair_terms,
     g.species_j = in.species[p.j];
     if (g.gap < 0.0) {
       ++out.contacts;
+      ++out.contacts_by_type[contact_type(g.species_i, g.species_j)];
       out.largest_overlap = std::max(out.largest_overlap, -g.gap);
     }
     for (std::size_t k = 0; k < pair_terms.size(); ++k) {

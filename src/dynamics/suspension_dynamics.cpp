@@ -37,16 +37,28 @@ ControlValues control_values(const Control& c) {
 
 }  // namespace
 
+template <class Params>
+std::optional<Params> find_term(const std::vector<TermParams>& terms) {
+  for (const auto& t : terms)
+    if (const auto* p = std::get_if<Params>(&t)) return *p;
+  return std::nullopt;
+}
+
 SuspensionDynamics::SuspensionDynamics(const Configuration& initial, const Scene& scene,
                                        const NeighbourSettings& neighbours,
                                        const ForceBalanceSettings& force_balance)
-    : SuspensionDynamics(initial, scene.control, make_terms(scene.terms), neighbours,
-                         force_balance) {}
+    : SuspensionDynamics(initial, scene.control, make_terms(scene.terms), neighbours, force_balance,
+                         find_term<FrictionParams>(scene.terms),
+                         find_term<ContactSpringParams>(scene.terms)
+                             .value_or(ContactSpringParams{0.0})
+                             .normal_stiffness) {}
 
 SuspensionDynamics::SuspensionDynamics(const Configuration& initial, const Control& control,
                                        std::vector<std::unique_ptr<InteractionTerm>> terms,
                                        const NeighbourSettings& neighbours,
-                                       const ForceBalanceSettings& force_balance)
+                                       const ForceBalanceSettings& force_balance,
+                                       std::optional<FrictionParams> friction,
+                                       double normal_stiffness)
     : particles_(initial.particles),
       box_(initial.box),
       time0_(initial.time),
@@ -56,7 +68,9 @@ SuspensionDynamics::SuspensionDynamics(const Configuration& initial, const Contr
       pair_terms_(pair_terms_of(terms_)),
       neighbours_(neighbours, range_of(pair_terms_)),
       drag_translational_(particles_.size(), 0.0),
-      drag_rotational_(particles_.size(), 0.0) {
+      drag_rotational_(particles_.size(), 0.0),
+      normal_stiffness_(normal_stiffness),
+      slot_list_(neighbours, [](double, double) { return 0.0; }) {
   for (const auto& t : terms_) {
     if (t->has_diagonal_resistance())
       t->add_diagonal_resistance(particles_.radius, drag_translational_, drag_rotational_);
@@ -70,6 +84,89 @@ SuspensionDynamics::SuspensionDynamics(const Configuration& initial, const Contr
   shear_rate_ = control_values(control_).shear_rate;
   velocity_.setZero(6 * static_cast<Eigen::Index>(particles_.size()));
   neighbours_.build(particles_.position, particles_.radius, box_, strain0_);
+  // mu = 0 is no friction at all: no slots, no root functions, no restarts.
+  if (friction && friction->mu > 0.0) {
+    if (!(normal_stiffness_ > 0.0))
+      throw InputError("terms.friction", "(a table)",
+                       "used together with [terms.contact_spring]: the critical load is a normal "
+                       "contact force");
+    friction_.emplace(*friction, normal_stiffness_);
+    build_slots(particles_.position, strain0_);
+    slot_state_.assign(slots_.size(), FrictionState::frictionless);
+  }
+}
+
+void SuspensionDynamics::build_slots(std::span<const Vec3> r, double strain) {
+  slot_list_.build(r, particles_.radius, box_, strain);
+  slots_ = slot_list_.pairs();
+}
+
+bool SuspensionDynamics::needs_relayout(std::span<const double> y) const {
+  // Half the skin: trial states within the next steps stay covered by the current slots.
+  return friction_ && slot_list_.needs_rebuild(positions(y), strain(y), 0.5);
+}
+
+std::vector<double> SuspensionDynamics::relayout(std::span<const double> y) {
+  const std::vector<NeighbourPair> old_slots = slots_;
+  const std::vector<FrictionState> old_state = slot_state_;
+  const std::size_t old_offset = spring_offset();
+  build_slots(positions(y), strain(y));
+  std::vector<double> out(dimension(), 0.0);
+  std::copy(y.begin(), y.begin() + static_cast<std::ptrdiff_t>(old_offset), out.begin());
+  slot_state_.assign(slots_.size(), FrictionState::frictionless);
+  for (std::size_t k = 0; k < slots_.size(); ++k) {
+    const auto it = std::lower_bound(old_slots.begin(), old_slots.end(), slots_[k]);
+    if (it == old_slots.end() || *it != slots_[k]) continue;
+    const auto old = static_cast<std::size_t>(it - old_slots.begin());
+    slot_state_[k] = old_state[old];
+    for (int c = 0; c < 3; ++c)
+      out[spring_offset() + 3 * k + c] = y[old_offset + 3 * old + static_cast<std::size_t>(c)];
+  }
+  // A live spring whose pair left the layout would be lost: the half-skin rule prevents it.
+  for (std::size_t old = 0; old < old_slots.size(); ++old)
+    if (old_state[old] != FrictionState::frictionless &&
+        !std::binary_search(slots_.begin(), slots_.end(), old_slots[old]))
+      throw Error("relayout: the frictional contact (" + std::to_string(old_slots[old].i) + ", " +
+                  std::to_string(old_slots[old].j) + ") is not in the new spring layout");
+  ++events_.relayouts;
+  return out;
+}
+
+SuspensionDynamics::SlotGeometry SuspensionDynamics::slot_geometry(std::span<const Vec3> r,
+                                                                   double strain,
+                                                                   std::size_t slot) const {
+  const NeighbourPair& p = slots_[slot];
+  SlotGeometry g;
+  g.separation = box_.separation(r[p.i], r[p.j], strain);
+  g.distance = g.separation.norm();
+  g.normal = g.separation / g.distance;
+  const double overlap = particles_.radius[p.i] + particles_.radius[p.j] - g.distance;
+  g.normal_force = overlap > 0.0 ? normal_stiffness_ * overlap : 0.0;  // M5
+  return g;
+}
+
+// Tangential spring forces and torques of the frictional slots (M5): F_t on i, -F_t on j,
+// torques a_i n x F_t and a_j n x F_t; rate independent, so part of F_C.
+void SuspensionDynamics::add_friction_forces(std::span<const double> y) {
+  friction_virial_.setZero();
+  if (!friction_) return;
+  const auto r = positions(y);
+  const double gamma = strain(y);
+  slot_geometry_.resize(slots_.size());
+  for (std::size_t k = 0; k < slots_.size(); ++k) {
+    if (slot_state_[k] == FrictionState::frictionless) continue;
+    const SlotGeometry g = slot_geometry(r, gamma, k);
+    slot_geometry_[k] = g;
+    Vec3 xi = spring(y, k);
+    xi -= xi.dot(g.normal) * g.normal;  // the tangential part only
+    const Vec3 ft = friction_->tangential_force(xi, g.normal_force);
+    const NeighbourPair& p = slots_[k];
+    contributions_.force[p.i] += ft;
+    contributions_.force[p.j] -= ft;
+    contributions_.torque[p.i] += particles_.radius[p.i] * g.normal.cross(ft);
+    contributions_.torque[p.j] += particles_.radius[p.j] * g.normal.cross(ft);
+    friction_virial_.noalias() += g.separation * ft.transpose();
+  }
 }
 
 std::span<const Vec3> SuspensionDynamics::positions(std::span<const double> y) const {
@@ -92,6 +189,13 @@ void SuspensionDynamics::component_scales(std::span<double> scale) const {
   for (std::size_t i = 0; i < particles_.size(); ++i)
     for (int k = 0; k < 3; ++k) scale[3 * i + k] = particles_.radius[i];
   scale[strain_index()] = 1.0;
+  // A spring is accurate relative to its length at the Coulomb limit of the critical load.
+  if (friction_) {
+    const double spring_scale = std::max(friction_->coulomb_limit(friction_->critical_load()),
+                                         friction_->params().mu * friction_->critical_load()) /
+                                friction_->tangential_stiffness();
+    for (std::size_t k = spring_offset(); k < dimension(); ++k) scale[k] = spring_scale;
+  }
 }
 
 void SuspensionDynamics::evaluate(std::span<const double> y, bool want_stress) {
@@ -102,6 +206,11 @@ void SuspensionDynamics::evaluate(std::span<const double> y, bool want_stress) {
   const PairInputs in{r, particles_.radius, particles_.species, &box_, gamma};
   accumulate_pair_forces(pair_terms_, neighbours_.pairs(), in,
                          want_stress || is_stress_controlled(), contributions_);
+  if (friction_ && slot_list_.needs_rebuild(r, gamma))
+    throw Error("the spring-slot layout is out of date at strain " + std::to_string(gamma) +
+                " (a step moved particles by more than half the neighbour skin: raise "
+                "neighbours.skin)");
+  add_friction_forces(y);
   if (has_resistance_) {
     solve_hydrodynamic();
     return;
@@ -115,6 +224,7 @@ void SuspensionDynamics::evaluate(std::span<const double> y, bool want_stress) {
     // sigma_xz = eta0 gamma_dot + S_C: only the solvent is proportional to the rate.
     double contact_xz = 0.0;
     for (const Mat3& w : contributions_.virial) contact_xz += 0.5 * (w(0, 2) + w(2, 0));
+    contact_xz += 0.5 * (friction_virial_(0, 2) + friction_virial_(2, 0));
     contact_xz /= box_.volume();
     shear_rate_ = (control_values(control_).stress - contact_xz) / units::eta0;
   }
@@ -172,6 +282,7 @@ void SuspensionDynamics::solve_hydrodynamic() {
     const Mat3& w = contributions_.virial[k];
     contact_xz += 0.5 * (w(0, 2) + w(2, 0));
   }
+  contact_xz += 0.5 * (friction_virial_(0, 2) + friction_virial_(2, 0));
   const double s_h = units::eta0 + stresslet_xz(velocity_strain_, 1.0) / volume;
   const double s_c = (contact_xz + stresslet_xz(velocity_contact_, 0.0)) / volume;
   shear_rate_ = (control_values(control_).stress - s_c) / s_h;
@@ -186,9 +297,100 @@ void SuspensionDynamics::rhs(double, std::span<const double> y, std::span<double
     for (int k = 0; k < 3; ++k) ydot[3 * i + k] = u[k];
   }
   ydot[strain_index()] = shear_rate_;
+  if (!friction_) return;
+  const Vec3 vorticity(0.0, 0.5 * shear_rate_, 0.0);  // Omega_inf (M1)
+  for (std::size_t k = 0; k < slots_.size(); ++k) {
+    Vec3 rate = Vec3::Zero();
+    if (slot_state_[k] != FrictionState::frictionless) {
+      const SlotGeometry& g = slot_geometry_[k];
+      const NeighbourPair& p = slots_[k];
+      // Relative velocity of j's image: the affine part is gamma_dot d_z e_x exactly (M1).
+      const Vec3 relative = Vec3(shear_rate_ * g.separation.z(), 0.0, 0.0) +
+                            velocity_.segment<3>(6 * p.j) - velocity_.segment<3>(6 * p.i);
+      const Vec3 omega_i = vorticity + velocity_.segment<3>(6 * p.i + 3);
+      const Vec3 omega_j = vorticity + velocity_.segment<3>(6 * p.j + 3);
+      // Relative tangential surface velocity u_t (M5).
+      Vec3 surface =
+          relative -
+          (particles_.radius[p.i] * omega_i + particles_.radius[p.j] * omega_j).cross(g.normal);
+      surface -= surface.dot(g.normal) * g.normal;
+      const Vec3 n_dot = (relative - relative.dot(g.normal) * g.normal) / g.distance;
+      const double fn_dot =
+          g.normal_force > 0.0 ? -normal_stiffness_ * relative.dot(g.normal) : 0.0;
+      rate = friction_->spring_rate(slot_state_[k], spring(y, k), g.normal, n_dot, surface,
+                                    g.normal_force, fn_dot);
+    }
+    for (int c = 0; c < 3; ++c)
+      ydot[spring_offset() + 3 * k + static_cast<std::size_t>(c)] = rate[c];
+  }
 }
 
-Observation SuspensionDynamics::observe(double t, std::span<const double> y) {
+void SuspensionDynamics::roots(double, std::span<const double> y, std::span<double> g) {
+  const auto r = positions(y);
+  const double gamma = strain(y);
+  for (std::size_t k = 0; k < slots_.size(); ++k) {
+    const SlotGeometry geo = slot_geometry(r, gamma, k);
+    const double fn = geo.normal_force;
+    const double length = spring(y, k).norm();
+    switch (slot_state_[k]) {
+      case FrictionState::frictionless:
+        g[2 * k] = friction_->switch_on_function(fn);
+        g[2 * k + 1] = -1.0;
+        break;
+      case FrictionState::sticking:
+        g[2 * k] = friction_->switch_off_function(fn);
+        g[2 * k + 1] = friction_->slip_function(length, fn);
+        break;
+      case FrictionState::sliding:
+        g[2 * k] = friction_->switch_off_function(fn);
+        g[2 * k + 1] = friction_->stick_function(length, fn);
+        break;
+    }
+  }
+}
+
+void SuspensionDynamics::root_directions(std::span<int> direction) const {
+  for (std::size_t k = 0; k < slots_.size(); ++k) {
+    const FrictionState s = slot_state_[k];
+    direction[2 * k] = s == FrictionState::frictionless ? +1 : -1;
+    direction[2 * k + 1] = s == FrictionState::sticking ? +1 : -1;
+  }
+}
+
+bool SuspensionDynamics::on_roots(double, std::span<double> y, std::span<const int> which) {
+  bool jump = false;
+  for (std::size_t k = 0; k < slots_.size(); ++k) {
+    FrictionState& s = slot_state_[k];
+    if (which[2 * k] != 0) {
+      if (s == FrictionState::frictionless) {
+        // Friction on: the spring starts at zero, so F_t is continuous; its rate is not.
+        // Under the mu (F_n - F*) bound the limit is zero here: the contact starts sliding.
+        s = friction_->params().bound == CoulombBound::excess_load ? FrictionState::sliding
+                                                                   : FrictionState::sticking;
+        ++events_.friction_on;
+      } else {
+        s = FrictionState::frictionless;  // F_t drops to zero: a jump
+        for (int c = 0; c < 3; ++c) y[spring_offset() + 3 * k + static_cast<std::size_t>(c)] = 0.0;
+        ++events_.friction_off;
+      }
+      jump = true;
+      continue;  // a contact switched on or off needs no Coulomb switch at the same instant
+    }
+    if (which[2 * k + 1] != 0) {
+      if (s == FrictionState::sticking) {
+        s = FrictionState::sliding;  // the outward radial rate is dropped: a jump in d xi/dt
+        ++events_.stick_to_slide;
+        jump = true;
+      } else if (s == FrictionState::sliding) {
+        s = FrictionState::sticking;  // moving inward: the rate is the same on both sides
+        ++events_.slide_to_stick;
+      }
+    }
+  }
+  return jump;
+}
+
+Observation SuspensionDynamics::observe(double t, std::span<const double> y, bool want_contacts) {
   evaluate(y, true);
   Observation o;
   o.time = t;
@@ -196,6 +398,7 @@ Observation SuspensionDynamics::observe(double t, std::span<const double> y) {
   o.shear_rate = shear_rate_;
   o.particles = particles_.size();
   o.contacts = contributions_.contacts;
+  o.contacts_by_type = contributions_.contacts_by_type;
   o.largest_overlap = contributions_.largest_overlap;
   // Solvent: 2 eta0 E_inf with E_xz = E_zx = gamma_dot / 2 (M7, M1).
   const Mat3 e = shear_rate_ * unit_shear_strain();
@@ -211,9 +414,56 @@ Observation SuspensionDynamics::observe(double t, std::span<const double> y) {
     }
     o.stress_parts.push_back({std::string(pair_terms_[k]->stress_part()), scale * part});
   }
+  if (friction_) {
+    o.stress_parts.push_back(
+        {"contact_tangential", scale * 0.5 * (friction_virial_ + friction_virial_.transpose())});
+    o.has_friction = true;
+    const auto r = positions(y);
+    for (std::size_t k = 0; k < slots_.size(); ++k) {
+      if (slot_state_[k] == FrictionState::frictionless) continue;
+      const NeighbourPair& p = slots_[k];
+      const SlotGeometry g = slot_geometry(r, o.strain, k);
+      if (!(g.normal_force > 0.0)) continue;  // only contacts count (M9)
+      ++o.frictional_by_type[contact_type(particles_.species[p.i], particles_.species[p.j])];
+      if (slot_state_[k] == FrictionState::sliding) ++o.sliding;
+    }
+  }
   o.total_stress = Mat3::Zero();
   for (const auto& part : o.stress_parts) o.total_stress += part.stress;
+  if (want_contacts) o.contact_records = contact_records(y);
   return o;
+}
+
+std::vector<ContactRecord> SuspensionDynamics::contact_records(std::span<const double> y) const {
+  std::vector<ContactRecord> out;
+  const auto r = positions(y);
+  const double gamma = strain(y);
+  for (const NeighbourPair& p : neighbours_.pairs()) {
+    const Vec3 d = box_.separation(r[p.i], r[p.j], gamma);
+    const double gap = d.norm() - particles_.radius[p.i] - particles_.radius[p.j];
+    if (!(gap < 0.0)) continue;
+    ContactRecord c;
+    c.i = p.i;
+    c.j = p.j;
+    c.type = contact_type(particles_.species[p.i], particles_.species[p.j]);
+    c.gap = gap;
+    c.normal_force = normal_stiffness_ * -gap;
+    if (friction_) {
+      const auto it = std::lower_bound(slots_.begin(), slots_.end(), p);
+      if (it != slots_.end() && *it == p) {
+        const auto k = static_cast<std::size_t>(it - slots_.begin());
+        c.state = slot_state_[k];
+        if (c.state != FrictionState::frictionless) {
+          const Vec3 n = d.normalized();
+          Vec3 xi = spring(y, k);
+          xi -= xi.dot(n) * n;
+          c.tangential_force = friction_->tangential_force(xi, c.normal_force);
+        }
+      }
+    }
+    out.push_back(c);
+  }
+  return out;
 }
 
 Configuration SuspensionDynamics::configuration(double t, std::span<const double> y) const {

@@ -105,33 +105,37 @@ struct CvodeCallbacks {
 
 CvodeIntegrator::CvodeIntegrator(OdeSystem& system, const IntegratorSettings& settings, double t0,
                                  std::span<const double> y0)
-    : h_(std::make_unique<Handles>()),
-      system_(system),
-      settings_(settings),
-      y_(y0.begin(), y0.end()),
-      scale_(system.dimension(), 0.0),
-      t_(t0) {
-  const auto n = static_cast<sunindextype>(system.dimension());
-  if (y0.size() != system.dimension())
-    throw Error("CvodeIntegrator: initial state has " + std::to_string(y0.size()) +
-                " entries, the system " + std::to_string(system.dimension()));
+    : system_(system), settings_(settings), y_(y0.begin(), y0.end()), t_(t0) {
+  create(t0, 0.0);
+}
+
+void CvodeIntegrator::create(double t0, double first_step) {
+  if (y_.size() != system_.dimension())
+    throw Error("CvodeIntegrator: the state has " + std::to_string(y_.size()) +
+                " entries, the system " + std::to_string(system_.dimension()));
+  h_.reset();  // the old CVODE objects go before the new ones are made
+  h_ = std::make_unique<Handles>();
+  scale_.assign(system_.dimension(), 0.0);
   system_.component_scales(scale_);
+  const auto n = static_cast<sunindextype>(system_.dimension());
 
   check(SUNContext_Create(nullptr, &h_->ctx), "SUNContext_Create");
   h_->y = check_ptr(N_VNew_Serial(n, h_->ctx), "N_VNew_Serial");
   std::copy(y_.begin(), y_.end(), N_VGetArrayPointer(h_->y));
 
-  const bool bdf = settings.method == IntegrationMethod::bdf;
+  const bool bdf = settings_.method == IntegrationMethod::bdf;
   h_->mem = check_ptr(CVodeCreate(bdf ? CV_BDF : CV_ADAMS, h_->ctx), "CVodeCreate");
   check(CVodeInit(h_->mem, &CvodeCallbacks::rhs, t0, h_->y), "CVodeInit");
   check(CVodeSetUserData(h_->mem, this), "CVodeSetUserData");
   check(CVodeSetErrHandlerFn(h_->mem, &CvodeCallbacks::error_message, h_.get()),
         "CVodeSetErrHandlerFn");
   check(CVodeWFtolerances(h_->mem, &CvodeCallbacks::weights), "CVodeWFtolerances");
-  check(CVodeSetMaxNumSteps(h_->mem, settings.max_steps), "CVodeSetMaxNumSteps");
-  if (settings.max_order > 0) check(CVodeSetMaxOrd(h_->mem, settings.max_order), "CVodeSetMaxOrd");
-  if (settings.max_step > 0.0)
-    check(CVodeSetMaxStep(h_->mem, settings.max_step), "CVodeSetMaxStep");
+  check(CVodeSetMaxNumSteps(h_->mem, settings_.max_steps), "CVodeSetMaxNumSteps");
+  if (settings_.max_order > 0)
+    check(CVodeSetMaxOrd(h_->mem, settings_.max_order), "CVodeSetMaxOrd");
+  if (settings_.max_step > 0.0)
+    check(CVodeSetMaxStep(h_->mem, settings_.max_step), "CVodeSetMaxStep");
+  if (first_step > 0.0) check(CVodeSetInitStep(h_->mem, first_step), "CVodeSetInitStep");
 
   if (bdf) {
     // Newton iteration (CVODE's default nonlinear solver) with matrix-free GMRES: J v by
@@ -143,16 +147,34 @@ CvodeIntegrator::CvodeIntegrator(OdeSystem& system, const IntegratorSettings& se
     h_->nls = check_ptr(SUNNonlinSol_FixedPoint(h_->y, 0, h_->ctx), "SUNNonlinSol_FixedPoint");
     check(CVodeSetNonlinearSolver(h_->mem, h_->nls), "CVodeSetNonlinearSolver");
   }
-  const auto roots = static_cast<int>(system.root_count());
+  const auto roots = static_cast<int>(system_.root_count());
+  root_info_.assign(static_cast<std::size_t>(roots), 0);
+  root_direction_.assign(static_cast<std::size_t>(roots), 0);
   if (roots > 0) {
     check(CVodeRootInit(h_->mem, roots, &CvodeCallbacks::roots), "CVodeRootInit");
-    root_info_.resize(static_cast<std::size_t>(roots));
+    update_root_directions();
   }
+}
+
+void CvodeIntegrator::update_root_directions() {
+  if (root_direction_.empty()) return;
+  system_.root_directions(root_direction_);
+  check(CVodeSetRootDirection(h_->mem, root_direction_.data()), "CVodeSetRootDirection");
+}
+
+void CvodeIntegrator::resize(double t, std::span<const double> y) {
+  before_restart_ = statistics();
+  ++before_restart_.restarts;
+  const double h_last = last_step();
+  y_.assign(y.begin(), y.end());
+  t_ = t;
+  create(t, h_last);
 }
 
 CvodeIntegrator::~CvodeIntegrator() = default;
 
 CvodeIntegrator::StepResult CvodeIntegrator::step(double t_stop) {
+  handle_roots();  // a root the caller left pending is applied before stepping on
   if (++steps_since_stop_ > settings_.max_steps)
     throw SolverError("CVode", CV_TOO_MUCH_WORK,
                       "more than integrator.max_steps = " + std::to_string(settings_.max_steps) +
@@ -175,7 +197,8 @@ CvodeIntegrator::StepResult CvodeIntegrator::step(double t_stop) {
   std::copy(yv.begin(), yv.end(), y_.begin());
   if (flag == CV_ROOT_RETURN) {
     check(CVodeGetRootInfo(h_->mem, root_info_.data()), "CVodeGetRootInfo");
-    if (system_.on_roots(t_, y_, root_info_)) restart(t_, y_);
+    ++roots_found_;
+    root_pending_ = true;
     return StepResult::root;
   }
   if (bounded && (flag == CV_TSTOP_RETURN || t_ >= t_stop)) {
@@ -185,9 +208,21 @@ CvodeIntegrator::StepResult CvodeIntegrator::step(double t_stop) {
   return StepResult::step;
 }
 
+void CvodeIntegrator::handle_roots() {
+  if (!root_pending_) return;
+  root_pending_ = false;
+  const bool jump = system_.on_roots(t_, y_, root_info_);
+  // Without a restart CVODE carries on from its own history: on_roots changes y only where it
+  // reports a jump.
+  if (jump || settings_.restart_on_every_event) restart(t_, y_);
+  update_root_directions();
+}
+
 void CvodeIntegrator::advance_to(double t_stop) {
   while (t_ < t_stop) {
-    if (step(t_stop) == StepResult::reached) break;
+    const StepResult r = step(t_stop);
+    handle_roots();
+    if (r == StepResult::reached) break;
   }
 }
 
@@ -236,6 +271,7 @@ IntegratorStatistics CvodeIntegrator::statistics() const {
     check(CVodeGetNumGEvals(h_->mem, &v), "CVodeGetNumGEvals");
     s.root_evals += v;
   }
+  s.roots_found = roots_found_;
   return s;
 }
 

@@ -113,6 +113,10 @@ Rule<std::string> one_of(std::vector<std::string_view> choices) {
           std::move(allowed)};
 }
 
+Rule<bool> boolean() {
+  return {[](const bool&) { return true; }, "true or false"};
+}
+
 Rule<std::string> non_empty_path() {
   return {[](const std::string& s) { return !s.empty(); }, "a non-empty path (a string)"};
 }
@@ -123,7 +127,8 @@ Rule<std::string> non_empty_path() {
 // The TOML type a C++ field is read from: integers as int64 (then narrowed), floats and strings
 // as themselves.
 template <class T>
-using Stored = std::conditional_t<std::is_integral_v<T>, std::int64_t, T>;
+using Stored =
+    std::conditional_t<std::is_integral_v<T> && !std::is_same_v<T, bool>, std::int64_t, T>;
 
 template <class S>
 std::optional<S> read(const toml::node& node) {
@@ -134,6 +139,9 @@ std::optional<S> read(const toml::node& node) {
     return std::nullopt;
   } else if constexpr (std::is_same_v<S, std::int64_t>) {
     if (const auto* n = node.as_integer()) return n->get();
+    return std::nullopt;
+  } else if constexpr (std::is_same_v<S, bool>) {
+    if (const auto* b = node.as_boolean()) return b->get();
     return std::nullopt;
   } else {
     static_assert(std::is_same_v<S, std::string>);
@@ -254,7 +262,7 @@ class TableReader {
     const std::optional<Stored<T>> value = read<Stored<T>>(*found);
     if (!value) refuse(key, wrong_type(*found), rule.allowed);
     if (!rule.accepts(*value)) refuse(key, as_written(source_.text, *found), rule.allowed);
-    if constexpr (std::is_integral_v<T>) {
+    if constexpr (std::is_integral_v<T> && !std::is_same_v<T, bool>) {
       if (!std::in_range<T>(*value))
         refuse(key, as_written(source_.text, *found),
                rule.allowed + ", at most " + std::to_string(std::numeric_limits<T>::max()));
@@ -333,6 +341,12 @@ class TableReader {
 constexpr std::string_view stokes_drag_name = "stokes_drag";
 constexpr std::string_view contact_spring_name = "contact_spring";
 constexpr std::string_view lubrication_name = "lubrication";
+constexpr std::string_view friction_name = "friction";
+
+constexpr std::array<std::pair<std::string_view, CoulombBound>, 2> bound_names = {{
+    {"mu_fn", CoulombBound::normal_load},
+    {"mu_fn_minus_fstar", CoulombBound::excess_load},
+}};
 constexpr std::string_view rate_mode_name = "rate";
 constexpr std::string_view stress_mode_name = "stress";
 
@@ -412,7 +426,7 @@ Control parse_control(const TableReader& top) {
 
 std::vector<TermParams> parse_terms(const TableReader& top, const Source& source) {
   const std::vector<std::string_view> names = {stokes_drag_name, contact_spring_name,
-                                               lubrication_name};
+                                               lubrication_name, friction_name};
   // A missing [terms] is reported as a missing [terms.stokes_drag], the table actually needed.
   const toml::table no_terms;
   const auto present = top.table("terms", names, "term");
@@ -434,6 +448,29 @@ std::vector<TermParams> parse_terms(const TableReader& top, const Source& source
         LubricationParams{lub->get<double>("delta", number(open(0.0, 1.0)), defaults.delta),
                           lub->get<double>("max_gap", number(above(0.0)), defaults.max_gap)});
   }
+  if (const auto fr = t.table(friction_name, {"mu", "critical_load", "tangential_stiffness",
+                                              "coulomb_bound", "hysteresis"})) {
+    if (!t.has(contact_spring_name))
+      t.refuse(friction_name, "(a table)",
+               "used together with [terms.contact_spring]: the critical load is a normal contact "
+               "force");
+    const FrictionParams defaults;
+    FrictionParams p;
+    p.mu = fr->get<double>("mu", number(at_least(0.0)), defaults.mu);
+    p.critical_load = fr->get<double>("critical_load", number(above(0.0)), defaults.critical_load);
+    p.tangential_stiffness = fr->get<double>("tangential_stiffness", number(at_least(0.0)),
+                                             defaults.tangential_stiffness);
+    std::vector<std::string_view> bounds;
+    for (const auto& [name, b] : bound_names) bounds.push_back(name);
+    const std::string bound =
+        fr->get<std::string>("coulomb_bound", one_of(bounds), std::string(bound_names[0].first));
+    for (const auto& [name, b] : bound_names)
+      if (name == bound) p.bound = b;
+    p.hysteresis =
+        fr->get<double>("hysteresis", number(closed_open(0.0, 0.1)), defaults.hysteresis);
+    // mu = 0 is the frictionless model: no term at all, so no spring slots and no events.
+    if (p.mu > 0.0) terms.emplace_back(p);
+  }
   return terms;
 }
 
@@ -445,8 +482,8 @@ NeighbourSettings parse_neighbours(const TableReader& top) {
 }
 
 IntegratorSettings parse_integrator(const TableReader& top) {
-  const auto t =
-      top.table("integrator", {"method", "rtol", "atol", "max_steps", "max_order", "max_step"});
+  const auto t = top.table("integrator", {"method", "rtol", "atol", "max_steps", "max_order",
+                                          "max_step", "restart_on_every_event"});
   IntegratorSettings s;
   if (!t) return s;
   std::vector<std::string_view> names;
@@ -464,6 +501,8 @@ IntegratorSettings parse_integrator(const TableReader& top) {
                   " (0: the method's maximum)";
   s.max_order = t->get<int>("max_order", order, s.max_order);
   s.max_step = t->get<double>("max_step", number(at_least(0.0)), s.max_step);
+  s.restart_on_every_event =
+      t->get<bool>("restart_on_every_event", boolean(), s.restart_on_every_event);
   return s;
 }
 
@@ -539,9 +578,18 @@ nlohmann::json terms_json(const std::vector<TermParams>& terms) {
       out[std::string(stokes_drag_name)] = nlohmann::json::object();
     } else if (const auto* spring = std::get_if<ContactSpringParams>(&term)) {
       out[std::string(contact_spring_name)] = {{"normal_stiffness", spring->normal_stiffness}};
+    } else if (const auto* lub = std::get_if<LubricationParams>(&term)) {
+      out[std::string(lubrication_name)] = {{"delta", lub->delta}, {"max_gap", lub->max_gap}};
     } else {
-      const auto& lub = std::get<LubricationParams>(term);
-      out[std::string(lubrication_name)] = {{"delta", lub.delta}, {"max_gap", lub.max_gap}};
+      const auto& f = std::get<FrictionParams>(term);
+      std::string bound;
+      for (const auto& [name, b] : bound_names)
+        if (b == f.bound) bound = name;
+      out[std::string(friction_name)] = {{"mu", f.mu},
+                                         {"critical_load", f.critical_load},
+                                         {"tangential_stiffness", f.tangential_stiffness},
+                                         {"coulomb_bound", bound},
+                                         {"hysteresis", f.hysteresis}};
     }
   }
   return out;
@@ -606,7 +654,8 @@ nlohmann::json to_json(const RunSetup& setup) {
         {"atol", integrator.atol},
         {"max_steps", integrator.max_steps},
         {"max_order", integrator.max_order},
-        {"max_step", integrator.max_step}}},
+        {"max_step", integrator.max_step},
+        {"restart_on_every_event", integrator.restart_on_every_event}}},
       {"force_balance",
        {{"solver", std::string(linear_solver_name(setup.force_balance.solver))},
         {"cg_tolerance", setup.force_balance.cg_tolerance},

@@ -199,14 +199,15 @@ void NeighbourList::build(std::span<const Vec3> positions, std::span<const doubl
   ++builds_;
 }
 
-bool NeighbourList::needs_rebuild(std::span<const Vec3> positions, double strain) const {
+bool NeighbourList::needs_rebuild(std::span<const Vec3> positions, double strain,
+                                  double skin_fraction) const {
   if (builds_ == 0 || positions.size() != built_positions_.size()) return true;
   // A pair unlisted at the build (distance >= cutoff) can come within cutoff - skin only if the
   // shear brought it closer by |dgamma| |dz| <= |dgamma| * cutoff or the particles moved
   // nonaffinely by 2 max |n_i|. Nonaffine displacement relative to U_inf = gamma_dot (z - L/2) e_x
   // (lees_edwards_box.hpp), on the unwrapped positions, for which every image moves affinely.
   const double dstrain = strain - built_strain_;
-  const double budget = settings_.skin - std::abs(dstrain) * largest_cutoff_;
+  const double budget = skin_fraction * settings_.skin - std::abs(dstrain) * largest_cutoff_;
   if (budget <= 0.0) return true;
   const double limit2 = 0.25 * budget * budget;  // 2 |n_i| >= budget
   for (std::size_t i = 0; i < positions.size(); ++i) {

@@ -12,6 +12,7 @@
 #include "thicken/integrate/cvode_integrator.hpp"
 #include "thicken/io/configuration_file.hpp"
 #include "thicken/io/csv_writer.hpp"
+#include "thicken/rheology/contact_statistics.hpp"
 #include "thicken/rheology/steady_state.hpp"
 #include "thicken/rheology/stress.hpp"
 #include "thicken/scene/initial_configuration.hpp"
@@ -50,27 +51,52 @@ struct ConfigurationSource {
   }
 };
 
-// The columns of timeseries.csv; the stress parts depend on the scene's terms (docs/user-guide.md).
+// One row of timeseries.csv as (column, value); the stress parts and the friction columns depend
+// on the scene's terms (docs/user-guide.md).
+std::vector<std::pair<std::string, double>> timeseries_entries(const Observation& o,
+                                                               const IntegratorStatistics& s) {
+  const Mat3& total = o.total_stress;
+  std::vector<std::pair<std::string, double>> e = {{"strain", o.strain},
+                                                   {"time", o.time},
+                                                   {"shear_rate", o.shear_rate},
+                                                   {"sigma_xz", total(kFlow, kGradient)}};
+  for (const auto& part : o.stress_parts)
+    e.emplace_back("sigma_xz_" + part.name, part.stress(kFlow, kGradient));
+  e.insert(e.end(), {{"eta_r", relative_viscosity(total, o.shear_rate)},
+                     {"N1", first_normal_stress_difference(total)},
+                     {"N2", second_normal_stress_difference(total)},
+                     {"pressure", pressure(total)},
+                     {"Z", contact_number(o)},
+                     {"contacts", static_cast<double>(o.contacts)}});
+  for (int t = 0; t < 3; ++t)
+    e.emplace_back(std::string("contacts_") + contact_type_name(t),
+                   static_cast<double>(o.contacts_by_type[static_cast<std::size_t>(t)]));
+  if (o.has_friction) {
+    const ContactFractions f = contact_fractions(o);
+    for (int t = 0; t < 3; ++t)
+      e.emplace_back(std::string("frictional_") + contact_type_name(t),
+                     static_cast<double>(o.frictional_by_type[static_cast<std::size_t>(t)]));
+    e.emplace_back("f", f.f);
+    for (int t = 0; t < 3; ++t)
+      e.emplace_back(std::string("f_") + contact_type_name(t),
+                     f.f_by_type[static_cast<std::size_t>(t)]);
+    e.emplace_back("sliding_fraction", f.sliding_fraction);
+  }
+  e.insert(e.end(), {{"largest_overlap", o.largest_overlap},
+                     {"steps", static_cast<double>(s.steps)},
+                     {"rhs_evals", static_cast<double>(s.rhs_evals)}});
+  return e;
+}
+
 std::vector<std::string> timeseries_columns(const Observation& o) {
-  std::vector<std::string> c = {"strain", "time", "shear_rate", "sigma_xz"};
-  for (const auto& part : o.stress_parts) c.push_back("sigma_xz_" + part.name);
-  for (const char* name :
-       {"eta_r", "N1", "N2", "pressure", "Z", "contacts", "largest_overlap", "steps", "rhs_evals"})
-    c.push_back(name);
+  std::vector<std::string> c;
+  for (const auto& [name, value] : timeseries_entries(o, {})) c.push_back(name);
   return c;
 }
 
 std::vector<double> timeseries_row(const Observation& o, const IntegratorStatistics& s) {
-  const Mat3& total = o.total_stress;
-  std::vector<double> row = {o.strain, o.time, o.shear_rate, total(kFlow, kGradient)};
-  for (const auto& part : o.stress_parts) row.push_back(part.stress(kFlow, kGradient));
-  const double z =
-      o.particles ? 2.0 * static_cast<double>(o.contacts) / static_cast<double>(o.particles) : 0.0;
-  row.insert(
-      row.end(),
-      {relative_viscosity(total, o.shear_rate), first_normal_stress_difference(total),
-       second_normal_stress_difference(total), pressure(total), z, static_cast<double>(o.contacts),
-       o.largest_overlap, static_cast<double>(s.steps), static_cast<double>(s.rhs_evals)});
+  std::vector<double> row;
+  for (const auto& [name, value] : timeseries_entries(o, s)) row.push_back(value);
   return row;
 }
 
@@ -88,6 +114,7 @@ nlohmann::json solver_json(const IntegratorStatistics& s) {
           {"nonlinear_failures", s.nonlinear_failures},
           {"linear_iterations", s.linear_iterations},
           {"root_evals", s.root_evals},
+          {"roots_found", s.roots_found},
           {"restarts", s.restarts}};
 }
 
@@ -202,7 +229,8 @@ nlohmann::json run_simulation(const RunSetup& setup, const Configuration& initia
   double t_prev = integrator.time(), s_prev = system.strain(integrator.state());
   double t_last_output = t_prev;
   for (long k = 1; k <= outputs;) {
-    integrator.step();
+    const auto result = integrator.step();
+    y.resize(system.dimension());
     const double t_now = integrator.time(), s_now = integrator.state()[strain_index];
     while (k <= outputs && s_now >= output_strain(k)) {
       const double t_k = time_at_strain(integrator, strain_index, output_strain(k), t_prev, s_prev,
@@ -214,6 +242,13 @@ nlohmann::json run_simulation(const RunSetup& setup, const Configuration& initia
       integrator.output_reached();
       t_last_output = t_k;
       ++k;
+    }
+    // Events and a new spring-slot layout come after the outputs, which interpolate on the last
+    // step. A new layout changes the state's size: the integrator is made anew.
+    if (result == CvodeIntegrator::StepResult::root) integrator.handle_roots();
+    if (system.needs_relayout(integrator.state())) {
+      const std::vector<double> current(integrator.state().begin(), integrator.state().end());
+      integrator.resize(t_now, system.relayout(current));
     }
     t_prev = t_now;
     s_prev = s_now;
@@ -247,6 +282,19 @@ nlohmann::json run_simulation(const RunSetup& setup, const Configuration& initia
   if (const auto* ls = system.solver_statistics())
     summary["force_balance"] = force_balance_json(*ls, setup.force_balance);
   summary["neighbour_builds"] = system.neighbour_builds();
+  if (system.has_friction()) {
+    const auto& ev = system.events();
+    summary["events"] = {{"friction_on", ev.friction_on},
+                         {"friction_off", ev.friction_off},
+                         {"stick_to_slide", ev.stick_to_slide},
+                         {"slide_to_stick", ev.slide_to_stick},
+                         {"relayouts", ev.relayouts},
+                         {"restarts", stats.restarts},
+                         {"root_function_evals", stats.root_evals},
+                         // Root functions depend on positions and springs only (no velocities):
+                         // locating an event costs no right-hand side.
+                         {"rhs_evals_locating_roots", 0}};
+  }
   summary["final_strain"] = system.strain(y);
   summary["final_time"] = t_last_output;
   summary["wall_seconds"] = seconds_since(wall0);

@@ -17,13 +17,16 @@ struct TermFactory {
   std::unique_ptr<InteractionTerm> operator()(const LubricationParams& p) const {
     return std::make_unique<Lubrication>(p);
   }
+  // Friction lives on spring slots in the ODE state (dynamics/suspension_dynamics), not here.
+  std::unique_ptr<InteractionTerm> operator()(const FrictionParams&) const { return nullptr; }
 };
 
 }  // namespace
 
 std::vector<std::unique_ptr<InteractionTerm>> make_terms(const std::vector<TermParams>& params) {
   std::vector<std::unique_ptr<InteractionTerm>> terms;
-  for (const auto& p : params) terms.push_back(std::visit(TermFactory{}, p));
+  for (const auto& p : params)
+    if (auto term = std::visit(TermFactory{}, p)) terms.push_back(std::move(term));
   return terms;
 }
 

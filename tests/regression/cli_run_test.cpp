@@ -157,4 +157,43 @@ TEST(CliRun, BadSceneIsRefusedWithTheKeyAndExitCode2BeforeAnyOutput) {
   fs::remove_all(dir);
 }
 
+TEST(CliRun, StressControlledLubricatedRunHoldsTheStressAtEveryOutput) {
+  const fs::path dir = fresh_dir("stress");
+  std::string text = kTinyScene;
+  text.replace(text.find("mode = \"rate\"\nshear_rate = 1.0"), 30,
+               "mode = \"stress\"\nshear_stress = 2.0");
+  text.replace(text.find("[terms.contact_spring]"), 22,
+               "[terms.lubrication]\n[force_balance]\nsolver = \"cg\"\n[terms.contact_spring]");
+  text.replace(text.find("strain = 0.2"), 12, "strain = 0.05");
+  text.replace(text.find("count = 80"), 10, "count = 120");  // box wide enough for the cutoff
+  text.replace(text.find("output_interval = 0.02"), 22, "output_interval = 0.01");
+  text.replace(text.find("average_from = 0.1"), 18, "average_from = 0.0");
+  text.replace(text.find("average_to = 0.2"), 16, "average_to = 0.05");
+  const fs::path scene = write_scene(dir, text);
+  const Result r = run_cli("run " + scene.string() + " -q --out " + (dir / "out").string());
+  ASSERT_EQ(r.exit_code, 0) << r.output << text;
+  std::ifstream ts(dir / "out" / "timeseries.csv");
+  std::string header, line;
+  std::getline(ts, header);
+  EXPECT_NE(header.find("sigma_xz_hydrodynamic"), std::string::npos) << header;
+  int rows = 0;
+  while (std::getline(ts, line)) {
+    ++rows;
+    std::stringstream cells(line);
+    std::string strain, time, rate, sigma;
+    std::getline(cells, strain, ',');
+    std::getline(cells, time, ',');
+    std::getline(cells, rate, ',');
+    std::getline(cells, sigma, ',');
+    EXPECT_NEAR(std::stod(sigma), 2.0, 1e-10) << line;
+    EXPECT_GT(std::stod(rate), 0.0) << line;
+  }
+  EXPECT_EQ(rows, 6);
+  nlohmann::json summary = nlohmann::json::parse(std::ifstream(dir / "out" / "summary.json"));
+  EXPECT_EQ(summary["force_balance"]["solver"], "cg");
+  EXPECT_GT(summary["force_balance"]["factorizations"].get<long>(), 0);
+  EXPECT_NEAR(summary["final_strain"].get<double>(), 0.05, 1e-12);
+  fs::remove_all(dir);
+}
+
 }  // namespace

@@ -2,6 +2,7 @@
 // The shared pair driver: loops over the neighbour pairs once, builds each pair's geometry, asks
 // every pair term for its force, applies Newton's third law, and accumulates the per-term virial
 // sum r_ij (x) F_ij (M7) and the contact statistics. Written once, for every pair law.
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <span>
@@ -24,6 +25,7 @@ struct Contributions {
   std::vector<PairHydrodynamics> hydrodynamics;   // pairs within range of a resistance term
   std::vector<std::uint32_t> hydrodynamics_term;  // index into pair_terms of each entry above
   std::size_t contacts = 0;                       // pairs with h < 0
+  std::array<std::size_t, 3> contacts_by_type{};  // by contact_type: 11, 12, 22
   double largest_overlap = 0.0;                   // max over pairs of -h, 0 if none
 
   void reset(std::size_t particles, std::size_t pair_terms);

@@ -1,17 +1,31 @@
 #pragma once
 // A snapshot of what can be measured on one state: stress by part, contacts, overlaps.
 // Computed from (t, y) only; rheology turns it into viscosities and averages.
+#include <array>
 #include <cstddef>
+#include <cstdint>
 #include <string>
 #include <vector>
 
 #include "thicken/core/vector.hpp"
+#include "thicken/terms/clm_friction.hpp"
 
 namespace thicken {
 
 struct StressPart {
   std::string name;  // "solvent", "contact_normal", ...
   Mat3 stress;       // symmetric, in sigma0 units
+};
+
+// One contact, for per-contact output (io/contact_file).
+struct ContactRecord {
+  std::uint32_t i = 0;
+  std::uint32_t j = 0;
+  int type = 0;                          // contact_type: 0 = 11, 1 = 12, 2 = 22
+  double gap = 0.0;                      // h < 0, in a
+  double normal_force = 0.0;             // F_n = k_n overlap, in F*
+  Vec3 tangential_force = Vec3::Zero();  // on i, in F*
+  FrictionState state = FrictionState::frictionless;
 };
 
 struct Observation {
@@ -21,8 +35,13 @@ struct Observation {
   std::vector<StressPart> stress_parts;  // solvent first; they sum to total_stress
   Mat3 total_stress = Mat3::Zero();      // sigma0 units
   std::size_t particles = 0;
-  std::size_t contacts = 0;      // pairs with h < 0
-  double largest_overlap = 0.0;  // in a
+  std::size_t contacts = 0;                         // pairs with h < 0
+  std::array<std::size_t, 3> contacts_by_type{};    // 11, 12, 22 (particles.hpp contact_type)
+  bool has_friction = false;                        // the counts below are meaningful
+  std::array<std::size_t, 3> frictional_by_type{};  // frictional contacts (F_n >= F*) by type
+  std::size_t sliding = 0;                          // frictional contacts on the Coulomb limit
+  double largest_overlap = 0.0;                     // in a
+  std::vector<ContactRecord> contact_records;       // filled only on request
 };
 
 }  // namespace thicken

@@ -1,6 +1,11 @@
 #pragma once
-// The overdamped suspension as an ODE system (M3, M8). State y = [unwrapped centres (3N) | strain];
-// dy/dt = [U from the force balance | gamma_dot].
+// The overdamped suspension as an ODE system (M3, M6, M8). State
+//   y = [unwrapped centres (3N) | strain | tangential springs (3 per slot)],
+//   dy/dt = [U from the force balance | gamma_dot | spring rates (M5, M6)].
+// With friction, every pair that can come into contact before the next relayout owns a spring
+// slot; the slot layout changes only in relayout(), called by the driver between steps, which
+// carries live springs over and makes the integrator restart with the new state. Root functions
+// (two per slot) locate the critical-load and Coulomb switches (M6).
 //
 // One right-hand side: keep the neighbour list valid for y (rebuild if the skin is used up; the
 // list is a cache and the result does not depend on when it was built), evaluate the pair terms
@@ -11,6 +16,7 @@
 //   stress control:   two solves with one factorisation, dU_E = R^-1 R_FE : E_hat and
 //                     dU_C = R^-1 F_C, then gamma_dot = (sigma* - S_C) / S_H (M8).
 #include <memory>
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -24,6 +30,7 @@
 #include "thicken/neighbours/neighbour_list.hpp"
 #include "thicken/scene/configuration.hpp"
 #include "thicken/scene/scene.hpp"
+#include "thicken/terms/clm_friction.hpp"
 #include "thicken/terms/interaction_term.hpp"
 
 namespace thicken {
@@ -34,23 +41,48 @@ class SuspensionDynamics final : public OdeSystem {
   SuspensionDynamics(const Configuration& initial, const Scene& scene,
                      const NeighbourSettings& neighbours,
                      const ForceBalanceSettings& force_balance = {});
-  // The same with the terms given directly (tests use terms of their own).
+  // The same with the terms given directly (tests use terms of their own); friction, if given,
+  // acts on contacts of normal stiffness normal_stiffness.
   SuspensionDynamics(const Configuration& initial, const Control& control,
                      std::vector<std::unique_ptr<InteractionTerm>> terms,
                      const NeighbourSettings& neighbours,
-                     const ForceBalanceSettings& force_balance = {});
+                     const ForceBalanceSettings& force_balance = {},
+                     std::optional<FrictionParams> friction = std::nullopt,
+                     double normal_stiffness = 0.0);
 
-  std::size_t dimension() const override { return 3 * particles_.size() + 1; }
+  std::size_t dimension() const override { return spring_offset() + 3 * slots_.size(); }
   void rhs(double t, std::span<const double> y, std::span<double> ydot) override;
   void component_scales(std::span<double> scale) const override;
+  std::size_t root_count() const override { return 2 * slots_.size(); }
+  void roots(double t, std::span<const double> y, std::span<double> g) override;
+  void root_directions(std::span<int> direction) const override;
+  bool on_roots(double t, std::span<double> y, std::span<const int> which) override;
+
+  // Friction events so far, by kind.
+  struct EventCounts {
+    long friction_on = 0;     // F_n rose through F*
+    long friction_off = 0;    // F_n fell below F* (1 - hysteresis): spring zeroed
+    long stick_to_slide = 0;  // k_t |xi| reached the Coulomb limit
+    long slide_to_stick = 0;  // it fell back below
+    long relayouts = 0;       // spring-slot layouts rebuilt (integrator re-created)
+  };
+  const EventCounts& events() const { return events_; }
+  bool has_friction() const { return friction_.has_value(); }
+  // True when the spring-slot layout must be rebuilt before the next step (half its skin used).
+  bool needs_relayout(std::span<const double> y) const;
+  // The state in the new slot layout built at y; springs of pairs in both layouts carried over.
+  std::vector<double> relayout(std::span<const double> y);
 
   std::vector<double> initial_state() const;
   std::size_t strain_index() const { return 3 * particles_.size(); }
   double strain(std::span<const double> y) const { return y[strain_index()]; }
   bool is_stress_controlled() const { return std::holds_alternative<StressControl>(control_); }
 
-  // Stress by part, shear rate, contact count, largest overlap at (t, y).
-  Observation observe(double t, std::span<const double> y);
+  // Stress by part, shear rate, contact statistics, largest overlap at (t, y); per-contact
+  // records too when want_contacts.
+  Observation observe(double t, std::span<const double> y, bool want_contacts = false);
+  // Every pair in contact at y, with its forces and friction state.
+  std::vector<ContactRecord> contact_records(std::span<const double> y) const;
   // The configuration at (t, y), positions wrapped into the box.
   Configuration configuration(double t, std::span<const double> y) const;
 
@@ -70,6 +102,20 @@ class SuspensionDynamics final : public OdeSystem {
   void solve_hydrodynamic();
   double stresslet_xz(const Eigen::VectorXd& velocity, double strain_rate_scale) const;
   Mat3 stresslet_sum(std::size_t term, const Eigen::VectorXd& velocity, const Mat3& e) const;
+  std::size_t spring_offset() const { return 3 * particles_.size() + 1; }
+  Vec3 spring(std::span<const double> y, std::size_t slot) const {
+    const std::size_t k = spring_offset() + 3 * slot;
+    return Vec3(y[k], y[k + 1], y[k + 2]);
+  }
+  struct SlotGeometry {
+    Vec3 separation;  // r_j - r_i, nearest image
+    Vec3 normal;
+    double distance = 0.0;
+    double normal_force = 0.0;  // k_n overlap, 0 out of contact
+  };
+  SlotGeometry slot_geometry(std::span<const Vec3> r, double strain, std::size_t slot) const;
+  void add_friction_forces(std::span<const double> y);
+  void build_slots(std::span<const Vec3> r, double strain);
 
   Particles particles_;  // radius and species used; positions are in the ODE state
   LeesEdwardsBox box_;
@@ -82,6 +128,16 @@ class SuspensionDynamics final : public OdeSystem {
   NeighbourList neighbours_;
   std::vector<double> drag_translational_, drag_rotational_;
   std::unique_ptr<ResistanceSolver> solver_;  // only with resistance terms
+
+  // Friction (M5, M6): only with a friction term of mu > 0.
+  std::optional<CriticalLoadFriction> friction_;
+  double normal_stiffness_ = 0.0;     // k_n of the contact spring
+  NeighbourList slot_list_;           // pairs within contact reach (range 0) + skin
+  std::vector<NeighbourPair> slots_;  // the pairs owning spring slots, sorted
+  std::vector<FrictionState> slot_state_;
+  EventCounts events_;
+  std::vector<SlotGeometry> slot_geometry_;  // scratch of one evaluation
+  Mat3 friction_virial_ = Mat3::Zero();
 
   // Scratch of one evaluation, reused: no allocation per right-hand side once sized.
   Contributions contributions_;

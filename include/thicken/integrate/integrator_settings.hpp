@@ -17,6 +17,8 @@ struct IntegratorSettings {
   long max_steps = 500000;  // CVODE steps allowed between two outputs, >= 1
   int max_order = 0;        // 0: the method's maximum (5 for BDF, 12 for Adams); else 1..5 / 1..12
   double max_step = 0.0;    // largest step in t*, 0 = unlimited
+  // Restart CVODE at every event (true), or only where the right-hand side jumps (false).
+  bool restart_on_every_event = false;
 };
 
 }  // namespace thicken

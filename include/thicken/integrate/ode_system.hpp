@@ -23,8 +23,15 @@ class OdeSystem {
   // Event functions: CVODE locates the zeros of g_k(t, y) between steps.
   virtual std::size_t root_count() const { return 0; }
   virtual void roots(double /*t*/, std::span<const double> /*y*/, std::span<double> /*g*/) {}
+  // Which crossings of each g_k count: +1 upward only, -1 downward only, 0 both. Asked again
+  // after every on_roots, so a switched event can watch the opposite direction.
+  virtual void root_directions(std::span<int> direction) const {
+    for (int& d : direction) d = 0;
+  }
   // Called at a located root; which[k] = +1 / -1 for g_k crossing upward / downward, 0 if not.
-  // May change y and the discrete state. Returns true if the integrator must restart (f jumps).
+  // May change the discrete state, and y only when it returns true. Returns true if f jumps there,
+  // so that the integrator must restart (it may restart anyway,
+  // IntegratorSettings::restart_on_every_event).
   virtual bool on_roots(double /*t*/, std::span<double> /*y*/, std::span<const int> /*which*/) {
     return false;
   }

@@ -43,8 +43,10 @@ class NeighbourList {
   void build(std::span<const Vec3> positions, std::span<const double> radius,
              const LeesEdwardsBox& box, double strain);
 
-  // True when the list may have missed a pair since the last build (see the header comment).
-  bool needs_rebuild(std::span<const Vec3> positions, double strain) const;
+  // True when the list may have missed a pair since the last build (see the header comment), or,
+  // with skin_fraction < 1, when more than that fraction of the skin is used up.
+  bool needs_rebuild(std::span<const Vec3> positions, double strain,
+                     double skin_fraction = 1.0) const;
 
   // Sorted by (i, j).
   const std::vector<NeighbourPair>& pairs() const { return pairs_; }

@@ -16,6 +16,14 @@ inline constexpr int species_label(Species s) {
   return static_cast<int>(s);
 }
 
+// The paper's contact types (M9): 0 = "11" large-large, 1 = "12" large-small, 2 = "22" small-small.
+inline constexpr int contact_type(Species a, Species b) {
+  return (a == Species::small ? 1 : 0) + (b == Species::small ? 1 : 0);
+}
+inline constexpr const char* contact_type_name(int type) {
+  return type == 0 ? "11" : type == 1 ? "12" : "22";
+}
+
 // Structure of arrays; all three have the same length.
 struct Particles {
   std::vector<Vec3> position;  // centre, in a (wrapped into the box or not: see LeesEdwardsBox)

@@ -55,7 +55,22 @@ struct LubricationParams {
   double max_gap = 0.5;  // cutoff s_max on the reduced gap s = 2h/(a_i+a_j), > 0
 };
 
-using TermParams = std::variant<StokesDragParams, ContactSpringParams, LubricationParams>;
+// Which Coulomb bound a frictional contact obeys (M6): mu F_n (the paper) or mu (F_n - F*)
+// (LF-DEM's critical-load model).
+enum class CoulombBound { normal_load, excess_load };
+
+// Critical-load friction (M5 tangential, M6): frictionless below F*, Coulomb friction with a
+// tangential spring above. Needs the contact spring (F_n = k_n * overlap).
+struct FrictionParams {
+  double mu = 1.0;                    // friction coefficient, >= 0 (0: no friction at all)
+  double critical_load = 1.0;         // F*, in F* (the force unit), > 0
+  double tangential_stiffness = 0.0;  // k_t in F*/a; 0 means 0.5 k_n
+  CoulombBound bound = CoulombBound::normal_load;
+  double hysteresis = 1e-6;  // friction switches off below F* (1 - hysteresis), in [0, 0.1)
+};
+
+using TermParams =
+    std::variant<StokesDragParams, ContactSpringParams, LubricationParams, FrictionParams>;
 
 struct Scene {
   ParticleSource particles = GeneratedParticles{};
