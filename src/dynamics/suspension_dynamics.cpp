@@ -92,7 +92,13 @@ SuspensionDynamics::SuspensionDynamics(const Configuration& initial, const Contr
                        "contact force");
     friction_.emplace(*friction, normal_stiffness_);
     build_slots(particles_.position, strain0_);
+    // A contact that starts at or above the critical load starts frictional, with a relaxed
+    // spring (the configuration carries no spring state).
     slot_state_.assign(slots_.size(), FrictionState::frictionless);
+    for (std::size_t k = 0; k < slots_.size(); ++k)
+      if (friction_->switch_on_function(
+              slot_geometry(particles_.position, strain0_, k).normal_force) >= 0.0)
+        slot_state_[k] = FrictionState::sticking;
   }
 }
 
@@ -101,12 +107,12 @@ void SuspensionDynamics::build_slots(std::span<const Vec3> r, double strain) {
   slots_ = slot_list_.pairs();
 }
 
-bool SuspensionDynamics::needs_relayout(std::span<const double> y) const {
+bool SuspensionDynamics::needs_new_layout(std::span<const double> y) const {
   // Half the skin: trial states within the next steps stay covered by the current slots.
   return friction_ && slot_list_.needs_rebuild(positions(y), strain(y), 0.5);
 }
 
-std::vector<double> SuspensionDynamics::relayout(std::span<const double> y) {
+std::vector<double> SuspensionDynamics::new_layout(std::span<const double> y) {
   const std::vector<NeighbourPair> old_slots = slots_;
   const std::vector<FrictionState> old_state = slot_state_;
   const std::size_t old_offset = spring_offset();
@@ -363,10 +369,10 @@ bool SuspensionDynamics::on_roots(double, std::span<double> y, std::span<const i
     FrictionState& s = slot_state_[k];
     if (which[2 * k] != 0) {
       if (s == FrictionState::frictionless) {
-        // Friction on: the spring starts at zero, so F_t is continuous; its rate is not.
-        // Under the mu (F_n - F*) bound the limit is zero here: the contact starts sliding.
-        s = friction_->params().bound == CoulombBound::excess_load ? FrictionState::sliding
-                                                                   : FrictionState::sticking;
+        // Friction on: the spring starts at zero, sticking, so F_t is continuous; its rate is
+        // not. (Under the mu (F_n - F*) bound the limit is zero here too; the slip function's
+        // offset makes the first slip a clean upward crossing.)
+        s = FrictionState::sticking;
         ++events_.friction_on;
       } else {
         s = FrictionState::frictionless;  // F_t drops to zero: a jump

@@ -175,6 +175,10 @@ CvodeIntegrator::~CvodeIntegrator() = default;
 
 CvodeIntegrator::StepResult CvodeIntegrator::step(double t_stop) {
   handle_roots();  // a root the caller left pending is applied before stepping on
+  if (system_.needs_new_layout(y_)) {
+    const std::vector<double> y = system_.new_layout(y_);
+    resize(t_, y);
+  }
   if (++steps_since_stop_ > settings_.max_steps)
     throw SolverError("CVode", CV_TOO_MUCH_WORK,
                       "more than integrator.max_steps = " + std::to_string(settings_.max_steps) +

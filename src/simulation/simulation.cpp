@@ -243,13 +243,9 @@ nlohmann::json run_simulation(const RunSetup& setup, const Configuration& initia
       t_last_output = t_k;
       ++k;
     }
-    // Events and a new spring-slot layout come after the outputs, which interpolate on the last
-    // step. A new layout changes the state's size: the integrator is made anew.
+    // Events (and, in the next step, a new spring-slot layout) come after the outputs, which
+    // interpolate on the last step.
     if (result == CvodeIntegrator::StepResult::root) integrator.handle_roots();
-    if (system.needs_relayout(integrator.state())) {
-      const std::vector<double> current(integrator.state().begin(), integrator.state().end());
-      integrator.resize(t_now, system.relayout(current));
-    }
     t_prev = t_now;
     s_prev = s_now;
     if (options.progress && seconds_since(last_progress) >= options.progress_interval) {

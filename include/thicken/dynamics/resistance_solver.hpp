@@ -18,8 +18,8 @@ namespace thicken {
 enum class LinearSolverKind { ldlt, cholmod, cg };
 
 struct ForceBalanceSettings {
-  LinearSolverKind solver = LinearSolverKind::ldlt;
-  double cg_tolerance = 1e-12;    // relative residual |R x - b| / |b| at which CG stops, in (0, 1)
+  LinearSolverKind solver = LinearSolverKind::cg;  // fastest measured (docs/performance.md)
+  double cg_tolerance = 1e-8;     // relative residual |R x - b| / |b| at which CG stops, in (0, 1)
   int cg_max_iterations = 10000;  // >= 1
 };
 

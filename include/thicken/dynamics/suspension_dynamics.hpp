@@ -69,9 +69,9 @@ class SuspensionDynamics final : public OdeSystem {
   const EventCounts& events() const { return events_; }
   bool has_friction() const { return friction_.has_value(); }
   // True when the spring-slot layout must be rebuilt before the next step (half its skin used).
-  bool needs_relayout(std::span<const double> y) const;
+  bool needs_new_layout(std::span<const double> y) const override;
   // The state in the new slot layout built at y; springs of pairs in both layouts carried over.
-  std::vector<double> relayout(std::span<const double> y);
+  std::vector<double> new_layout(std::span<const double> y) override;
 
   std::vector<double> initial_state() const;
   std::size_t strain_index() const { return 3 * particles_.size(); }

@@ -3,6 +3,7 @@
 // and the natural size of each component for the error test. No physics here.
 #include <cstddef>
 #include <span>
+#include <vector>
 
 namespace thicken {
 
@@ -35,6 +36,12 @@ class OdeSystem {
   virtual bool on_roots(double /*t*/, std::span<double> /*y*/, std::span<const int> /*which*/) {
     return false;
   }
+
+  // A system whose state layout changes (e.g. spring slots following the neighbour list) says so
+  // here; the integrator then restarts from new_layout(y), whose size is the new dimension().
+  // Checked before every step, after the caller has used the last step (outputs).
+  virtual bool needs_new_layout(std::span<const double> /*y*/) const { return false; }
+  virtual std::vector<double> new_layout(std::span<const double> y) { return {y.begin(), y.end()}; }
 };
 
 }  // namespace thicken

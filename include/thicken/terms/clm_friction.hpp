@@ -40,9 +40,11 @@ class CriticalLoadFriction {
     return (fn - params_.critical_load * (1.0 - params_.hysteresis)) / params_.critical_load;
   }
   // Stick -> slide when k_t |xi| reaches the limit (crossing upwards); slide -> stick when it falls
-  // below the limit by the hysteresis band (crossing downwards).
+  // below the limit by the hysteresis band (crossing downwards). The slip threshold sits
+  // 1e-12 F* above the limit so that a spring starting at zero with a zero limit (mu (F_n - F*)
+  // at F_n = F*) does not start on its root; the force is clamped to the limit regardless.
   double slip_function(double spring_length, double fn) const {
-    return (kt_ * spring_length - coulomb_limit(fn)) / params_.critical_load;
+    return (kt_ * spring_length - coulomb_limit(fn)) / params_.critical_load - 1e-12;
   }
   double stick_function(double spring_length, double fn) const {
     return (kt_ * spring_length - coulomb_limit(fn) * (1.0 - params_.hysteresis)) /

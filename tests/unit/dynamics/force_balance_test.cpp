@@ -87,6 +87,7 @@ TEST(ForceBalance, LinearSolversAgreeWithADenseSolve) {
   for (auto kind : {LinearSolverKind::ldlt, LinearSolverKind::cholmod, LinearSolverKind::cg}) {
     ForceBalanceSettings s;
     s.solver = kind;
+    s.cg_tolerance = 1e-12;
     auto solver = make_resistance_solver(s);
     solver->factorize(m);
     Eigen::VectorXd x;

@@ -1,0 +1,259 @@
+// Known answers for the critical-load friction model (M5, M6) and its events.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "thicken/dynamics/suspension_dynamics.hpp"
+#include "thicken/integrate/cvode_integrator.hpp"
+#include "thicken/rheology/contact_statistics.hpp"
+#include "thicken/terms/contact_spring.hpp"
+#include "thicken/terms/stokes_drag.hpp"
+
+namespace thicken {
+namespace {
+
+// Test-only pair force: pushes every pair together along the line of centres, at any distance.
+class ConstantSqueeze final : public InteractionTerm {
+ public:
+  explicit ConstantSqueeze(double force) : force_(force) {}
+  std::string_view name() const override { return "constant_squeeze"; }
+  bool is_pair_term() const override { return true; }
+  double range(double, double) const override { return 0.5; }
+  void add_pair_force(const PairGeometry& pair, PairForce& out) const override {
+    out.force_on_i += force_ * pair.normal;
+  }
+
+ private:
+  double force_;
+};
+
+constexpr double kn = 1000.0;
+
+std::vector<std::unique_ptr<InteractionTerm>> squeeze_terms(double force) {
+  std::vector<std::unique_ptr<InteractionTerm>> terms;
+  terms.push_back(std::make_unique<StokesDrag>());
+  terms.push_back(std::make_unique<ContactSpring>(ContactSpringParams{kn}));
+  terms.push_back(std::make_unique<ConstantSqueeze>(force));
+  return terms;
+}
+
+// Two unit spheres along x in the mid-plane, overlap delta0, at rest in the flow (gamma_dot = 0).
+Configuration pair_along_x(double delta0) {
+  Configuration c{Particles{}, LeesEdwardsBox(20.0), 0.0, 0.0};
+  c.particles.add(Vec3(8.0, 10.0, 10.0), 1.0, Species::small);
+  c.particles.add(Vec3(10.0 - delta0, 10.0, 10.0), 1.0, Species::small);
+  return c;
+}
+
+IntegratorSettings tight() {
+  IntegratorSettings s;
+  s.rtol = 1e-10;
+  s.atol = 1e-15;
+  return s;
+}
+
+// Pressed by a constant force F0 with drag only, the overlap obeys d delta/dt = 2 (F0 - k_n delta),
+// so F_n(t) = F0 + (F_n(0) - F0) exp(-2 k_n t) and F_n crosses F* = 1 at a known time.
+TEST(CriticalLoad, FrictionSwitchesOnWhenTheLoadCrossesFStarAtThePredictedTime) {
+  const double f0 = 3.0;
+  SuspensionDynamics system(pair_along_x(0.0), RateControl{0.0}, squeeze_terms(f0),
+                            NeighbourSettings{0.5}, {}, FrictionParams{}, kn);
+  ASSERT_TRUE(system.has_friction());
+  CvodeIntegrator integrator(system, tight(), 0.0, system.initial_state());
+  const double t_cross = -std::log(1.0 - 1.0 / f0) / (2.0 * kn);
+  double t_event = -1.0;
+  while (integrator.time() < 10.0 * t_cross) {
+    const auto r = integrator.step(10.0 * t_cross);
+    if (r == CvodeIntegrator::StepResult::root && t_event < 0) t_event = integrator.time();
+    integrator.handle_roots();
+    if (r == CvodeIntegrator::StepResult::reached) break;
+  }
+  // Located to within what the positions' accuracy (rtol a) allows in F_n = k_n overlap:
+  // dt = k_n rtol / (dF_n/dt), dF_n/dt = 2 k_n (F0 - F*).
+  EXPECT_NEAR(t_event, t_cross, 10.0 * kn * tight().rtol / (2.0 * kn * (f0 - 1.0)));
+  EXPECT_EQ(system.events().friction_on, 1);
+  EXPECT_EQ(system.events().friction_off, 0);
+  const Observation o = system.observe(integrator.time(), integrator.state());
+  EXPECT_EQ(o.frictional_by_type[2], 1u);
+  EXPECT_EQ(contact_fractions(o).f, 1.0);
+}
+
+TEST(CriticalLoad, FrictionSwitchesOffWhenTheLoadFallsBelowFStarAndTheSpringIsZeroed) {
+  // Start at F_n = 2 F* (frictional from the start) and relax towards F0 = 0.5 F*.
+  const double f0 = 0.5, fn0 = 2.0;
+  SuspensionDynamics system(pair_along_x(fn0 / kn), RateControl{0.0}, squeeze_terms(f0),
+                            NeighbourSettings{0.5}, {}, FrictionParams{}, kn);
+  std::vector<double> y = system.initial_state();
+  ASSERT_EQ(system.root_count(), 2u);
+  // Give the live spring a tangential stretch, which the switch must zero.
+  const std::size_t spring = system.dimension() - 3;
+  y[spring + 1] = 1e-4;
+  CvodeIntegrator integrator(system, tight(), 0.0, y);
+  const double hysteresis = FrictionParams{}.hysteresis;
+  const double t_cross = std::log((fn0 - f0) / (1.0 - hysteresis - f0)) / (2.0 * kn);
+  double t_event = -1.0;
+  const double t_end = 3.0 * t_cross;
+  while (integrator.time() < t_end) {
+    const auto r = integrator.step(t_end);
+    if (r == CvodeIntegrator::StepResult::root && t_event < 0) t_event = integrator.time();
+    integrator.handle_roots();
+    if (r == CvodeIntegrator::StepResult::reached) break;
+  }
+  EXPECT_NEAR(t_event, t_cross, 10.0 * kn * tight().rtol / (2.0 * kn * (1.0 - f0)));
+  EXPECT_EQ(system.events().friction_off, 1);
+  EXPECT_EQ(system.events().friction_on, 0);
+  for (int c = 0; c < 3; ++c) EXPECT_EQ(integrator.state()[spring + c], 0.0);
+  EXPECT_EQ(integrator.statistics().restarts, 1);  // F_t jumps: a restart
+}
+
+TEST(CriticalLoad, ALoadHoveringAtFStarDoesNotChatter) {
+  // F0 = F* exactly: F_n approaches F* from below and sits there to within the integration error:
+  // it may be seen to reach F* once, never to switch back and forth.
+  {
+    SuspensionDynamics system(pair_along_x(0.0), RateControl{0.0}, squeeze_terms(1.0),
+                              NeighbourSettings{0.5}, {}, FrictionParams{}, kn);
+    CvodeIntegrator integrator(system, tight(), 0.0, system.initial_state());
+    integrator.advance_to(0.1);  // 200 relaxation times
+    EXPECT_LE(system.events().friction_on, 1);
+    EXPECT_EQ(system.events().friction_off, 0);
+  }
+  // F0 just above F*: exactly one switch on, then F_n sits within 1e-9 F* of F* for good;
+  // the hysteresis band (1e-6 F*) keeps it from switching off again.
+  {
+    SuspensionDynamics system(pair_along_x(0.0), RateControl{0.0}, squeeze_terms(1.0 + 1e-9),
+                              NeighbourSettings{0.5}, {}, FrictionParams{}, kn);
+    CvodeIntegrator integrator(system, tight(), 0.0, system.initial_state());
+    integrator.advance_to(0.1);
+    EXPECT_EQ(system.events().friction_on, 1);
+    EXPECT_EQ(system.events().friction_off, 0);
+  }
+}
+
+// A frictional doublet in shear flow: two unit spheres stacked along the gradient direction,
+// held together by F0; the flow tries to slide them past each other.
+struct DoubletRun {
+  long stick_to_slide = 0;
+  double largest_ratio = 0.0;   // max over outputs of |F_t| / limit
+  double sliding_ratio = 0.0;   // |F_t| / limit at the last sliding output
+  double sliding_force = 0.0;   // |F_t| at that output
+  double sliding_normal = 0.0;  // F_n there
+  bool stuck_below_limit = true;
+  double torque_imbalance = 0.0;
+};
+
+// F0 = 20 F* keeps F_n well above F* (between about 10 and 30 F*): the excess-load bound's
+// Coulomb circle shrinks to a point as F_n falls to F*, which is not what this test is about.
+DoubletRun shear_a_doublet(CoulombBound bound) {
+  const double f0 = 20.0, rate = 20.0;
+  Configuration c{Particles{}, LeesEdwardsBox(20.0), 0.0, 0.0};
+  c.particles.add(Vec3(10.0, 10.0, 9.0), 1.0, Species::small);
+  c.particles.add(Vec3(10.0, 10.0, 11.0 - f0 / kn), 1.0, Species::small);
+  FrictionParams friction;
+  friction.mu = 0.1;
+  friction.bound = bound;
+  SuspensionDynamics system(c, RateControl{rate}, squeeze_terms(f0), NeighbourSettings{0.5}, {},
+                            friction, kn);
+  CvodeIntegrator integrator(system, tight(), 0.0, system.initial_state());
+  const CriticalLoadFriction law(friction, kn);
+  DoubletRun run;
+  for (int k = 1; k <= 200; ++k) {
+    integrator.advance_to(0.002 * k);
+    const auto y = integrator.state();
+    const Observation o = system.observe(integrator.time(), y, true);
+    if (o.contact_records.size() != 1) continue;
+    const ContactRecord& cr = o.contact_records[0];
+    if (cr.state == FrictionState::frictionless) continue;
+    const double limit = law.coulomb_limit(cr.normal_force);
+    const double ft = cr.tangential_force.norm();
+    run.largest_ratio = std::max(run.largest_ratio, ft / limit);
+    if (cr.state == FrictionState::sticking && !(ft < limit)) run.stuck_below_limit = false;
+    if (cr.state == FrictionState::sliding) {
+      run.sliding_ratio = ft / limit;
+      run.sliding_force = ft;
+      run.sliding_normal = cr.normal_force;
+    }
+    // Internal torques balance: sum of torques plus moments of the pair forces vanishes up to
+    // the overlap times |F_t| (the contact point is not unique in an overlap).
+    const Vec3 ri(y[0], y[1], y[2]), rj(y[3], y[4], y[5]);
+    const Vec3 d = system.box().separation(ri, rj, system.strain(y));
+    const Vec3 n = d.normalized();
+    const Vec3 torques = 2.0 * n.cross(cr.tangential_force);  // a_i = a_j = 1
+    const Vec3 moments = (-d).cross(cr.tangential_force);     // r_i x F_t + r_j x (-F_t)
+    run.torque_imbalance =
+        std::max(run.torque_imbalance, (torques + moments).norm() / std::max(1e-300, ft * -cr.gap));
+  }
+  run.stick_to_slide = system.events().stick_to_slide;
+  return run;
+}
+
+TEST(CriticalLoad, ASheardDoubletSticksThenSlidesAtTheCoulombLimitNeverAbove) {
+  const DoubletRun run = shear_a_doublet(CoulombBound::normal_load);
+  EXPECT_GE(run.stick_to_slide, 1);
+  EXPECT_TRUE(run.stuck_below_limit);
+  EXPECT_LE(run.largest_ratio, 1.0 + 1e-12);     // never above the limit at any output
+  EXPECT_NEAR(run.sliding_ratio, 1.0, 1e-6);     // on the limit while sliding
+  EXPECT_NEAR(run.torque_imbalance, 1.0, 1e-6);  // |imbalance| = overlap |F_t| exactly
+}
+
+TEST(CriticalLoad, TheTwoCoulombBoundsGiveDifferentSlidingForces) {
+  const DoubletRun paper = shear_a_doublet(CoulombBound::normal_load);
+  const DoubletRun lfdem = shear_a_doublet(CoulombBound::excess_load);
+  ASSERT_GT(paper.sliding_normal, 1.0);
+  ASSERT_GT(lfdem.sliding_normal, 1.0);
+  EXPECT_NEAR(paper.sliding_force, 0.1 * paper.sliding_normal, 1e-6 * paper.sliding_force);
+  EXPECT_NEAR(lfdem.sliding_force, 0.1 * (lfdem.sliding_normal - 1.0), 1e-6 * lfdem.sliding_force);
+  // The friction coefficient a sliding contact shows, |F_t| / F_n: mu under the paper's bound,
+  // mu (1 - F*/F_n) under LF-DEM's, a difference of mu F*/F_n that a test can see.
+  const double paper_mu = paper.sliding_force / paper.sliding_normal;
+  const double lfdem_mu = lfdem.sliding_force / lfdem.sliding_normal;
+  EXPECT_NEAR(paper_mu, 0.1, 1e-7);
+  EXPECT_GT(paper_mu - lfdem_mu, 0.5 * 0.1 / lfdem.sliding_normal);
+}
+
+TEST(CriticalLoad, FrictionFractionsByContactTypeOnAHandMadeConfiguration) {
+  // Three separated pairs: 11 (two large, radius 4), 12 and 22, with normal forces 2, 0.5 and
+  // 3 F* (k_n = 1000): frictional are 11 and 22. f = 2/3, f_11 = f_22 = 1/3, f_12 = 0.
+  Configuration c{Particles{}, LeesEdwardsBox(80.0), 0.0, 0.0};
+  auto overlap = [](double f) { return f / kn; };
+  c.particles.add(Vec3(10, 10, 10), 4.0, Species::large);
+  c.particles.add(Vec3(18.0 - overlap(2.0), 10, 10), 4.0, Species::large);
+  c.particles.add(Vec3(40, 40, 40), 4.0, Species::large);
+  c.particles.add(Vec3(45.0 - overlap(0.5), 40, 40), 1.0, Species::small);
+  c.particles.add(Vec3(60, 60, 60), 1.0, Species::small);
+  c.particles.add(Vec3(62.0 - overlap(3.0), 60, 60), 1.0, Species::small);
+  Scene scene;
+  scene.control = RateControl{1.0};
+  scene.terms = {StokesDragParams{}, ContactSpringParams{kn}, FrictionParams{}};
+  SuspensionDynamics system(c, scene, NeighbourSettings{0.5});
+  const Observation o = system.observe(0.0, system.initial_state());
+  EXPECT_EQ(o.contacts, 3u);
+  EXPECT_EQ(o.contacts_by_type, (std::array<std::size_t, 3>{1, 1, 1}));
+  EXPECT_EQ(o.frictional_by_type, (std::array<std::size_t, 3>{1, 0, 1}));
+  const ContactFractions f = contact_fractions(o);
+  EXPECT_DOUBLE_EQ(f.f, 2.0 / 3.0);
+  EXPECT_DOUBLE_EQ(f.f_by_type[0], 1.0 / 3.0);
+  EXPECT_DOUBLE_EQ(f.f_by_type[1], 0.0);
+  EXPECT_DOUBLE_EQ(f.f_by_type[2], 1.0 / 3.0);
+  EXPECT_DOUBLE_EQ(f.f_by_type[0] + f.f_by_type[1] + f.f_by_type[2], f.f);
+}
+
+TEST(CriticalLoad, MuZeroIsTheFrictionlessModelExactly) {
+  const Configuration c = pair_along_x(0.003);
+  FrictionParams none;
+  none.mu = 0.0;
+  SuspensionDynamics with(c, RateControl{1.0}, squeeze_terms(2.0), NeighbourSettings{0.5}, {}, none,
+                          kn);
+  SuspensionDynamics without(c, RateControl{1.0}, squeeze_terms(2.0), NeighbourSettings{0.5});
+  EXPECT_FALSE(with.has_friction());
+  EXPECT_EQ(with.dimension(), without.dimension());
+  EXPECT_EQ(with.root_count(), 0u);
+  CvodeIntegrator a(with, tight(), 0.0, with.initial_state());
+  CvodeIntegrator b(without, tight(), 0.0, without.initial_state());
+  a.advance_to(0.01);
+  b.advance_to(0.01);
+  for (std::size_t k = 0; k < with.dimension(); ++k) EXPECT_EQ(a.state()[k], b.state()[k]);
+  EXPECT_EQ(a.statistics().restarts, 0);
+}
+
+}  // namespace
+}  // namespace thicken
