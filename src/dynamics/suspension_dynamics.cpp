@@ -212,10 +212,10 @@ void SuspensionDynamics::evaluate(std::span<const double> y, bool want_stress) {
   const PairInputs in{r, particles_.radius, particles_.species, &box_, gamma};
   accumulate_pair_forces(pair_terms_, neighbours_.pairs(), in,
                          want_stress || is_stress_controlled(), contributions_);
+  // A trial state beyond the slots' skin: CVODE retries with a smaller step.
   if (friction_ && slot_list_.needs_rebuild(r, gamma))
-    throw Error("the spring-slot layout is out of date at strain " + std::to_string(gamma) +
-                " (a step moved particles by more than half the neighbour skin: raise "
-                "neighbours.skin)");
+    throw RecoverableError("the spring-slot layout is out of date at strain " +
+                           std::to_string(gamma) + " (a step moved particles past the skin)");
   add_friction_forces(y);
   if (has_resistance_) {
     solve_hydrodynamic();

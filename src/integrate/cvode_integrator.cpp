@@ -72,6 +72,8 @@ struct CvodeCallbacks {
     try {
       self->system_.rhs(t, view(y), view(ydot));
       return 0;
+    } catch (const RecoverableError&) {
+      return 1;  // CVODE retries with a smaller step
     } catch (...) {
       self->h_->pending = std::current_exception();
       return -1;

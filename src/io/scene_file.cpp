@@ -272,6 +272,22 @@ class TableReader {
     }
   }
 
+  // An array of numbers, each checked against rule; empty when absent.
+  std::vector<double> get_numbers(std::string_view key, const Rule<double>& rule) const {
+    const toml::node* found = node(key);
+    if (found == nullptr) return {};
+    const toml::array* array = found->as_array();
+    const std::string allowed = "an array of numbers, each " + rule.allowed;
+    if (array == nullptr) refuse(key, wrong_type(*found), allowed);
+    std::vector<double> out;
+    for (const toml::node& element : *array) {
+      const std::optional<double> value = read<double>(element);
+      if (!value || !rule.accepts(*value)) refuse(key, as_written(source_.text, element), allowed);
+      out.push_back(*value);
+    }
+    return out;
+  }
+
   // A sub-table and the keys it may hold; nullopt when absent.
   std::optional<TableReader> table(std::string_view key, std::vector<std::string_view> known,
                                    std::string_view noun = "key") const {
@@ -529,9 +545,10 @@ Rule<double> number(Interval i, std::string_view note) {
 }
 
 void parse_run(const TableReader& top, RunSetup& setup) {
-  const TableReader t = top.required_table(
-      "run", {"strain", "output_interval", "average_from", "average_to", "trajectory_interval"},
-      "a table [run] with strain");
+  const TableReader t = top.required_table("run",
+                                           {"strain", "output_interval", "average_from",
+                                            "average_to", "trajectory_interval", "contact_strains"},
+                                           "a table [run] with strain");
   const double strain = t.get<double>("strain", number(above(0.0)));
   setup.strain = strain;
   // The default interval shrinks with a short run so that leaving the key out is always valid.
@@ -548,6 +565,9 @@ void parse_run(const TableReader& top, RunSetup& setup) {
       "average_to",
       number(open_closed(setup.average.from, strain), "above run.average_from, at most run.strain"),
       strain);
+  setup.output.contact_strains =
+      t.get_numbers("contact_strains", number(closed(0.0, strain), "within [0, run.strain]"));
+  std::sort(setup.output.contact_strains.begin(), setup.output.contact_strains.end());
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -665,7 +685,8 @@ nlohmann::json to_json(const RunSetup& setup) {
         {"output_interval", setup.output.interval},
         {"average_from", setup.average.from},
         {"average_to", setup.average.to},
-        {"trajectory_interval", setup.output.trajectory_interval}}},
+        {"trajectory_interval", setup.output.trajectory_interval},
+        {"contact_strains", setup.output.contact_strains}}},
   };
 }
 

@@ -11,6 +11,7 @@
 #include "thicken/dynamics/suspension_dynamics.hpp"
 #include "thicken/integrate/cvode_integrator.hpp"
 #include "thicken/io/configuration_file.hpp"
+#include "thicken/io/contact_file.hpp"
 #include "thicken/io/csv_writer.hpp"
 #include "thicken/rheology/contact_statistics.hpp"
 #include "thicken/rheology/steady_state.hpp"
@@ -226,6 +227,13 @@ nlohmann::json run_simulation(const RunSetup& setup, const Configuration& initia
   // interpolant, at no cost in right-hand sides.
   Progress progress{0.0, setup.strain, 0.0};
   auto last_progress = Clock::now();
+  std::size_t next_snapshot = 0;  // index into setup.output.contact_strains
+  if (!setup.output.contact_strains.empty() && setup.output.contact_strains[0] <= 1e-9) {
+    write_contact_file(dir / "contacts_0.csv", strain0, system.contact_records(y));
+    while (next_snapshot < setup.output.contact_strains.size() &&
+           setup.output.contact_strains[next_snapshot] <= 1e-9)
+      ++next_snapshot;
+  }
   double t_prev = integrator.time(), s_prev = system.strain(integrator.state());
   double t_last_output = t_prev;
   for (long k = 1; k <= outputs;) {
@@ -237,7 +245,19 @@ nlohmann::json run_simulation(const RunSetup& setup, const Configuration& initia
                                         t_now, s_now, y);
       integrator.interpolate(t_k, y);
       y[strain_index] = output_strain(k);  // exact, not within the root tolerance
-      record(system.observe(t_k, y));
+      const bool snapshot =
+          next_snapshot < setup.output.contact_strains.size() &&
+          output_strain(k) - strain0 >= setup.output.contact_strains[next_snapshot] - 1e-9;
+      const Observation o = system.observe(t_k, y, snapshot);
+      record(o);
+      if (snapshot) {
+        write_contact_file(dir / ("contacts_" + std::to_string(next_snapshot) + ".csv"), o.strain,
+                           o.contact_records);
+        // Requested strains that fall on the same output share its file.
+        while (next_snapshot < setup.output.contact_strains.size() &&
+               output_strain(k) - strain0 >= setup.output.contact_strains[next_snapshot] - 1e-9)
+          ++next_snapshot;
+      }
       maybe_frame(t_k, y);
       integrator.output_reached();
       t_last_output = t_k;

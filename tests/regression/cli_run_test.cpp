@@ -157,6 +157,38 @@ TEST(CliRun, BadSceneIsRefusedWithTheKeyAndExitCode2BeforeAnyOutput) {
   fs::remove_all(dir);
 }
 
+TEST(CliRun, FrictionalRunReportsFractionsEventsAndContactSnapshots) {
+  const fs::path dir = fresh_dir("friction");
+  std::string text = kTinyScene;
+  text.replace(text.find("shear_rate = 1.0"), 16, "shear_rate = 5.0");
+  text.replace(text.find("[run]"), 5,
+               "[terms.friction]\nmu = 1.0\ncritical_load = 0.2\n\n[run]\ncontact_strains = [0.1]");
+  const fs::path scene = write_scene(dir, text);
+  const Result r = run_cli("run " + scene.string() + " -q --out " + (dir / "out").string());
+  ASSERT_EQ(r.exit_code, 0) << r.output << text;
+  std::ifstream ts(dir / "out" / "timeseries.csv");
+  std::string header;
+  std::getline(ts, header);
+  for (const char* col :
+       {"sigma_xz_contact_tangential", "contacts_11", "contacts_12", "contacts_22", "frictional_11",
+        "f", "f_11", "f_12", "f_22", "sliding_fraction"})
+    EXPECT_NE(header.find(col), std::string::npos) << col;
+  nlohmann::json summary = nlohmann::json::parse(std::ifstream(dir / "out" / "summary.json"));
+  ASSERT_TRUE(summary.contains("events")) << summary.dump(2);
+  EXPECT_GT(summary["events"]["friction_on"].get<long>(), 0);  // contacts loaded above F*
+  EXPECT_TRUE(summary["f"]["mean"].is_number());
+  EXPECT_EQ(summary["events"]["rhs_evals_locating_roots"], 0);
+  std::ifstream contacts(dir / "out" / "contacts_0.csv");
+  ASSERT_TRUE(contacts.good());
+  std::string line;
+  std::getline(contacts, line);
+  EXPECT_EQ(line.rfind("strain,i,j,type,gap,normal_force", 0), 0u) << line;
+  int rows = 0;
+  while (std::getline(contacts, line)) ++rows;
+  EXPECT_GT(rows, 0);
+  fs::remove_all(dir);
+}
+
 TEST(CliRun, StressControlledLubricatedRunHoldsTheStressAtEveryOutput) {
   const fs::path dir = fresh_dir("stress");
   std::string text = kTinyScene;

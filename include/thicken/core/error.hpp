@@ -22,6 +22,13 @@ class InputError : public Error {
   std::string key_;
 };
 
+// A right-hand side that cannot be evaluated at a trial state the integrator may avoid by a
+// smaller step (e.g. particles moved past the neighbour skin): CVODE retries with a smaller step.
+class RecoverableError : public Error {
+ public:
+  using Error::Error;
+};
+
 // A SUNDIALS call returned a failure code.
 class SolverError : public Error {
  public:
