@@ -363,8 +363,12 @@ void SuspensionDynamics::root_directions(std::span<int> direction) const {
   }
 }
 
-bool SuspensionDynamics::on_roots(double, std::span<double> y, std::span<const int> which) {
-  bool jump = false;
+EventJump SuspensionDynamics::on_roots(double, std::span<double> y,
+                                      std::span<const int> which) {
+  EventJump jump = EventJump::none;
+  auto worst = [&jump](EventJump j) {
+    if (static_cast<int>(j) > static_cast<int>(jump)) jump = j;
+  };
   for (std::size_t k = 0; k < slots_.size(); ++k) {
     FrictionState& s = slot_state_[k];
     if (which[2 * k] != 0) {
@@ -374,19 +378,20 @@ bool SuspensionDynamics::on_roots(double, std::span<double> y, std::span<const i
         // offset makes the first slip a clean upward crossing.)
         s = FrictionState::sticking;
         ++events_.friction_on;
+        worst(EventJump::rate);
       } else {
-        s = FrictionState::frictionless;  // F_t drops to zero: a jump
+        s = FrictionState::frictionless;  // the spring is zeroed: F_t drops to zero
         for (int c = 0; c < 3; ++c) y[spring_offset() + 3 * k + static_cast<std::size_t>(c)] = 0.0;
         ++events_.friction_off;
+        worst(EventJump::state);
       }
-      jump = true;
       continue;  // a contact switched on or off needs no Coulomb switch at the same instant
     }
     if (which[2 * k + 1] != 0) {
       if (s == FrictionState::sticking) {
         s = FrictionState::sliding;  // the outward radial rate is dropped: a jump in d xi/dt
         ++events_.stick_to_slide;
-        jump = true;
+        worst(EventJump::rate);
       } else if (s == FrictionState::sliding) {
         s = FrictionState::sticking;  // moving inward: the rate is the same on both sides
         ++events_.slide_to_stick;

@@ -217,10 +217,12 @@ CvodeIntegrator::StepResult CvodeIntegrator::step(double t_stop) {
 void CvodeIntegrator::handle_roots() {
   if (!root_pending_) return;
   root_pending_ = false;
-  const bool jump = system_.on_roots(t_, y_, root_info_);
-  // Without a restart CVODE carries on from its own history: on_roots changes y only where it
-  // reports a jump.
-  if (jump || settings_.restart_on_every_event) restart(t_, y_);
+  const EventJump jump = system_.on_roots(t_, y_, root_info_);
+  // Without a restart CVODE carries on from its own history, so a jump in y always restarts.
+  const bool restart_now =
+      jump == EventJump::state || settings_.restart == RestartPolicy::every_event ||
+      (settings_.restart == RestartPolicy::on_jumps && jump == EventJump::rate);
+  if (restart_now) restart(t_, y_);
   update_root_directions();
 }
 

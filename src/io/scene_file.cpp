@@ -113,10 +113,6 @@ Rule<std::string> one_of(std::vector<std::string_view> choices) {
           std::move(allowed)};
 }
 
-Rule<bool> boolean() {
-  return {[](const bool&) { return true; }, "true or false"};
-}
-
 Rule<std::string> non_empty_path() {
   return {[](const std::string& s) { return !s.empty(); }, "a non-empty path (a string)"};
 }
@@ -377,6 +373,18 @@ constexpr std::array<std::pair<std::string_view, IntegrationMethod>, 2> method_n
     {"adams", IntegrationMethod::adams},
 }};
 
+constexpr std::array<std::pair<std::string_view, RestartPolicy>, 3> restart_names = {{
+    {"on_jumps", RestartPolicy::on_jumps},
+    {"every_event", RestartPolicy::every_event},
+    {"on_state_jumps", RestartPolicy::on_state_jumps},
+}};
+
+std::string_view restart_name(RestartPolicy policy) {
+  for (const auto& [name, p] : restart_names)
+    if (p == policy) return name;
+  return "unknown";
+}
+
 std::string_view method_name(IntegrationMethod method) {
   for (const auto& [name, m] : method_names)
     if (m == method) return name;
@@ -499,7 +507,7 @@ NeighbourSettings parse_neighbours(const TableReader& top) {
 
 IntegratorSettings parse_integrator(const TableReader& top) {
   const auto t = top.table("integrator", {"method", "rtol", "atol", "max_steps", "max_order",
-                                          "max_step", "restart_on_every_event"});
+                                          "max_step", "restart"});
   IntegratorSettings s;
   if (!t) return s;
   std::vector<std::string_view> names;
@@ -517,8 +525,12 @@ IntegratorSettings parse_integrator(const TableReader& top) {
                   " (0: the method's maximum)";
   s.max_order = t->get<int>("max_order", order, s.max_order);
   s.max_step = t->get<double>("max_step", number(at_least(0.0)), s.max_step);
-  s.restart_on_every_event =
-      t->get<bool>("restart_on_every_event", boolean(), s.restart_on_every_event);
+  std::vector<std::string_view> policies;
+  for (const auto& [name, p] : restart_names) policies.push_back(name);
+  const std::string restart =
+      t->get<std::string>("restart", one_of(policies), std::string(restart_name(s.restart)));
+  for (const auto& [name, p] : restart_names)
+    if (name == restart) s.restart = p;
   return s;
 }
 
@@ -675,7 +687,7 @@ nlohmann::json to_json(const RunSetup& setup) {
         {"max_steps", integrator.max_steps},
         {"max_order", integrator.max_order},
         {"max_step", integrator.max_step},
-        {"restart_on_every_event", integrator.restart_on_every_event}}},
+        {"restart", std::string(restart_name(integrator.restart))}}},
       {"force_balance",
        {{"solver", std::string(linear_solver_name(setup.force_balance.solver))},
         {"cg_tolerance", setup.force_balance.cg_tolerance},

@@ -56,7 +56,7 @@ class SuspensionDynamics final : public OdeSystem {
   std::size_t root_count() const override { return 2 * slots_.size(); }
   void roots(double t, std::span<const double> y, std::span<double> g) override;
   void root_directions(std::span<int> direction) const override;
-  bool on_roots(double t, std::span<double> y, std::span<const int> which) override;
+  EventJump on_roots(double t, std::span<double> y, std::span<const int> which) override;
 
   // Friction events so far, by kind.
   struct EventCounts {

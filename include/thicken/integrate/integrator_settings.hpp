@@ -7,6 +7,10 @@ namespace thicken {
 // (non-stiff; fixed-point iteration, no linear solve).
 enum class IntegrationMethod { bdf, adams };
 
+// When CVODE restarts (drops its history) at an event: at every one; where f or y jumps; or only
+// where y jumps (a jump in f alone left to the error control). A jump in y always restarts.
+enum class RestartPolicy { every_event, on_jumps, on_state_jumps };
+
 struct IntegratorSettings {
   IntegrationMethod method = IntegrationMethod::bdf;
   // Local error test per component i: |e_i| <= rtol * scale_i + atol, where scale_i is the
@@ -17,8 +21,7 @@ struct IntegratorSettings {
   long max_steps = 500000;  // CVODE steps allowed between two outputs, >= 1
   int max_order = 0;        // 0: the method's maximum (5 for BDF, 12 for Adams); else 1..5 / 1..12
   double max_step = 0.0;    // largest step in t*, 0 = unlimited
-  // Restart CVODE at every event (true), or only where the right-hand side jumps (false).
-  bool restart_on_every_event = false;
+  RestartPolicy restart = RestartPolicy::on_jumps;
 };
 
 }  // namespace thicken

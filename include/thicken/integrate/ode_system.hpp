@@ -7,6 +7,10 @@
 
 namespace thicken {
 
+// What a switch at a root does to the ODE: nothing discontinuous, a jump in f, or a jump in y
+// (and so in f).
+enum class EventJump { none, rate, state };
+
 class OdeSystem {
  public:
   virtual ~OdeSystem() = default;
@@ -30,11 +34,11 @@ class OdeSystem {
     for (int& d : direction) d = 0;
   }
   // Called at a located root; which[k] = +1 / -1 for g_k crossing upward / downward, 0 if not.
-  // May change the discrete state, and y only when it returns true. Returns true if f jumps there,
-  // so that the integrator must restart (it may restart anyway,
-  // IntegratorSettings::restart_on_every_event).
-  virtual bool on_roots(double /*t*/, std::span<double> /*y*/, std::span<const int> /*which*/) {
-    return false;
+  // May change the discrete state, and y only when it returns EventJump::state. Says what the
+  // switch did, so that the integrator can restart by IntegratorSettings::restart.
+  virtual EventJump on_roots(double /*t*/, std::span<double> /*y*/,
+                             std::span<const int> /*which*/) {
+    return EventJump::none;
   }
 
   // A system whose state layout changes (e.g. spring slots following the neighbour list) says so

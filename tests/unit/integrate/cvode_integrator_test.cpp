@@ -23,10 +23,10 @@ class Decay : public OdeSystem {
   void roots(double, std::span<const double> y, std::span<double> g) override {
     g[0] = y[0] - threshold_;
   }
-  bool on_roots(double t, std::span<double>, std::span<const int> which) override {
+  EventJump on_roots(double t, std::span<double>, std::span<const int> which) override {
     root_times.push_back(t);
     directions.push_back(which[0]);
-    return true;
+    return EventJump::rate;
   }
   double lambda_, threshold_;
   bool throw_ = false;
