@@ -9,15 +9,10 @@
 #include <vector>
 
 #include "thicken/core/error.hpp"
+#include "thicken/io/number_text.hpp"
 
 namespace thicken {
 namespace {
-
-std::string exact(double v) {
-  char buf[32];
-  auto [end, ec] = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, end);
-}
 
 // Value of key=value (or key="value") in an extended XYZ comment line.
 std::optional<std::string> comment_value(const std::string& line, const std::string& key) {
@@ -40,15 +35,16 @@ std::optional<std::string> comment_value(const std::string& line, const std::str
 }  // namespace
 
 void write_xyz_frame(std::ostream& out, const Configuration& c) {
-  const std::string L = exact(c.box.edge());
+  const std::string L = exact_text(c.box.edge());
   out << c.particles.size() << '\n'
       << "Lattice=\"" << L << " 0 0 0 " << L << " 0 0 0 " << L << "\""
-      << " Properties=species:I:1:pos:R:3:radius:R:1 strain=" << exact(c.strain)
-      << " time=" << exact(c.time) << '\n';
+      << " Properties=species:I:1:pos:R:3:radius:R:1 strain=" << exact_text(c.strain)
+      << " time=" << exact_text(c.time) << '\n';
   for (std::size_t i = 0; i < c.particles.size(); ++i) {
     const Vec3& r = c.particles.position[i];
-    out << species_label(c.particles.species[i]) << ' ' << exact(r.x()) << ' ' << exact(r.y())
-        << ' ' << exact(r.z()) << ' ' << exact(c.particles.radius[i]) << '\n';
+    out << species_label(c.particles.species[i]) << ' ' << exact_text(r.x()) << ' '
+        << exact_text(r.y()) << ' ' << exact_text(r.z()) << ' ' << exact_text(c.particles.radius[i])
+        << '\n';
   }
 }
 
@@ -125,7 +121,7 @@ Configuration read_configuration_file(const std::filesystem::path& path) {
       throw fail(ln + 1,
                  "species " + std::to_string(species) + " is not allowed: 1 (large) or 2 (small)");
     if (!(a > 0.0) || !std::isfinite(a))
-      throw fail(ln + 1, "radius " + exact(a) + " is not allowed: a finite number > 0");
+      throw fail(ln + 1, "radius " + exact_text(a) + " is not allowed: a finite number > 0");
     if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(z))
       throw fail(ln + 1, "positions must be finite numbers");
     c.particles.add(Vec3(x, y, z), a, species == 1 ? Species::large : Species::small);

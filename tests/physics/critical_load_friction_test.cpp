@@ -3,6 +3,7 @@
 
 #include <cmath>
 
+#include "support/constant_squeeze.hpp"
 #include "thicken/dynamics/suspension_dynamics.hpp"
 #include "thicken/integrate/cvode_integrator.hpp"
 #include "thicken/rheology/contact_statistics.hpp"
@@ -12,20 +13,7 @@
 namespace thicken {
 namespace {
 
-// Test-only pair force: pushes every pair together along the line of centres, at any distance.
-class ConstantSqueeze final : public InteractionTerm {
- public:
-  explicit ConstantSqueeze(double force) : force_(force) {}
-  std::string_view name() const override { return "constant_squeeze"; }
-  bool is_pair_term() const override { return true; }
-  double range(double, double) const override { return 0.5; }
-  void add_pair_force(const PairGeometry& pair, PairForce& out) const override {
-    out.force_on_i += force_ * pair.normal;
-  }
-
- private:
-  double force_;
-};
+using testing::ConstantSqueeze;
 
 constexpr double kn = 1000.0;
 
@@ -33,7 +21,7 @@ std::vector<std::unique_ptr<InteractionTerm>> squeeze_terms(double force) {
   std::vector<std::unique_ptr<InteractionTerm>> terms;
   terms.push_back(std::make_unique<StokesDrag>());
   terms.push_back(std::make_unique<ContactSpring>(ContactSpringParams{kn}));
-  terms.push_back(std::make_unique<ConstantSqueeze>(force));
+  terms.push_back(std::make_unique<ConstantSqueeze>(force, 0.5));
   return terms;
 }
 

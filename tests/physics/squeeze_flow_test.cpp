@@ -10,6 +10,7 @@
 
 #include <cmath>
 
+#include "support/constant_squeeze.hpp"
 #include "thicken/dynamics/suspension_dynamics.hpp"
 #include "thicken/integrate/cvode_integrator.hpp"
 #include "thicken/terms/lubrication.hpp"
@@ -18,21 +19,7 @@
 namespace thicken {
 namespace {
 
-// A test-only pair force: pushes every pair together with a constant force along the line of
-// centres, at any distance.
-class ConstantSqueeze final : public InteractionTerm {
- public:
-  explicit ConstantSqueeze(double force) : force_(force) {}
-  std::string_view name() const override { return "constant_squeeze"; }
-  bool is_pair_term() const override { return true; }
-  double range(double, double) const override { return 1.0; }
-  void add_pair_force(const PairGeometry& pair, PairForce& out) const override {
-    out.force_on_i += force_ * pair.normal;  // towards j
-  }
-
- private:
-  double force_;
-};
+using testing::ConstantSqueeze;
 
 double exact_gap(double t, double h0, double delta, double force) {
   // Newton on g(h) = (h - h0) + 0.5 ln((h + delta)/(h0 + delta)) + 2 F t, g' = 1 + 0.5/(h + delta).
@@ -55,7 +42,7 @@ TEST(SqueezeFlow, GapFollowsTheClosedFormOverDecades) {
   std::vector<std::unique_ptr<InteractionTerm>> terms;
   terms.push_back(std::make_unique<StokesDrag>());
   terms.push_back(std::make_unique<Lubrication>(LubricationParams{delta, 0.5}));
-  terms.push_back(std::make_unique<ConstantSqueeze>(force));
+  terms.push_back(std::make_unique<ConstantSqueeze>(force, 1.0));
   SuspensionDynamics system(c, RateControl{0.0}, std::move(terms), NeighbourSettings{0.5});
   IntegratorSettings settings;
   settings.rtol = 1e-10;
@@ -82,7 +69,7 @@ TEST(SqueezeFlow, WithoutLubricationTheGapClosesLinearly) {
   c.particles.add(Vec3(10.0 + 2.0 + h0, 10.0, 10.0), 1.0, Species::small);
   std::vector<std::unique_ptr<InteractionTerm>> terms;
   terms.push_back(std::make_unique<StokesDrag>());
-  terms.push_back(std::make_unique<ConstantSqueeze>(force));
+  terms.push_back(std::make_unique<ConstantSqueeze>(force, 1.0));
   SuspensionDynamics system(c, RateControl{0.0}, std::move(terms), NeighbourSettings{0.5});
   EXPECT_FALSE(system.has_resistance_terms());
   CvodeIntegrator integrator(system, IntegratorSettings{}, 0.0, system.initial_state());
