@@ -374,9 +374,9 @@ constexpr std::array<std::pair<std::string_view, IntegrationMethod>, 2> method_n
 }};
 
 constexpr std::array<std::pair<std::string_view, RestartPolicy>, 3> restart_names = {{
+    {"on_state_jumps", RestartPolicy::on_state_jumps},
     {"on_jumps", RestartPolicy::on_jumps},
     {"every_event", RestartPolicy::every_event},
-    {"on_state_jumps", RestartPolicy::on_state_jumps},
 }};
 
 std::string_view restart_name(RestartPolicy policy) {

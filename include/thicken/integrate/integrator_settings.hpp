@@ -21,7 +21,7 @@ struct IntegratorSettings {
   long max_steps = 500000;  // CVODE steps allowed between two outputs, >= 1
   int max_order = 0;        // 0: the method's maximum (5 for BDF, 12 for Adams); else 1..5 / 1..12
   double max_step = 0.0;    // largest step in t*, 0 = unlimited
-  RestartPolicy restart = RestartPolicy::on_jumps;
+  RestartPolicy restart = RestartPolicy::on_state_jumps;  // measured fastest (docs/performance.md)
 };
 
 }  // namespace thicken

@@ -57,6 +57,7 @@ TEST(CvodeIntegrator, RootIsLocatedAtTheExactTimeAndRestartsAreCounted) {
   IntegratorSettings s;
   s.rtol = 1e-10;
   s.atol = 1e-14;
+  s.restart = RestartPolicy::on_jumps;  // the root reports a jump in f
   std::vector<double> y0 = {1.0};
   CvodeIntegrator integ(sys, s, 0.0, y0);
   integ.advance_to(2.0);
@@ -65,6 +66,21 @@ TEST(CvodeIntegrator, RootIsLocatedAtTheExactTimeAndRestartsAreCounted) {
   EXPECT_EQ(sys.directions[0], -1);
   EXPECT_EQ(integ.statistics().restarts, 1);
   EXPECT_NEAR(integ.state()[0], std::exp(-2.0), 1e-9);
+}
+
+TEST(CvodeIntegrator, RestartPolicyDecidesWhetherAJumpInFRestarts) {
+  for (auto [policy, restarts] :
+       {std::pair{RestartPolicy::on_state_jumps, 0}, std::pair{RestartPolicy::on_jumps, 1},
+        std::pair{RestartPolicy::every_event, 1}}) {
+    Decay sys(1.0, 0.5);
+    IntegratorSettings s;
+    s.restart = policy;
+    std::vector<double> y0 = {1.0};
+    CvodeIntegrator integ(sys, s, 0.0, y0);
+    integ.advance_to(2.0);
+    EXPECT_EQ(sys.root_times.size(), 1u);
+    EXPECT_EQ(integ.statistics().restarts, restarts) << static_cast<int>(policy);
+  }
 }
 
 TEST(CvodeIntegrator, ExceptionInRightHandSideSurfacesAsItself) {
