@@ -363,8 +363,7 @@ void SuspensionDynamics::root_directions(std::span<int> direction) const {
   }
 }
 
-EventJump SuspensionDynamics::on_roots(double, std::span<double> y,
-                                      std::span<const int> which) {
+EventJump SuspensionDynamics::on_roots(double, std::span<double> y, std::span<const int> which) {
   EventJump jump = EventJump::none;
   auto worst = [&jump](EventJump j) {
     if (static_cast<int>(j) > static_cast<int>(jump)) jump = j;

@@ -379,16 +379,32 @@ constexpr std::array<std::pair<std::string_view, RestartPolicy>, 3> restart_name
     {"every_event", RestartPolicy::every_event},
 }};
 
-std::string_view restart_name(RestartPolicy policy) {
-  for (const auto& [name, p] : restart_names)
-    if (p == policy) return name;
+// A closed set of named choices (an enum spelled as strings in the file): name <-> value.
+template <class Enum, std::size_t N>
+using Names = std::array<std::pair<std::string_view, Enum>, N>;
+
+template <class Enum, std::size_t N>
+std::string_view name_of(const Names<Enum, N>& names, Enum value) {
+  for (const auto& [name, v] : names)
+    if (v == value) return name;
   return "unknown";
 }
 
+// The value of a string key that must be one of names, or fallback when absent.
+template <class Enum, std::size_t N>
+Enum get_choice(const TableReader& t, std::string_view key, const Names<Enum, N>& names,
+                Enum fallback) {
+  std::vector<std::string_view> allowed;
+  for (const auto& [name, v] : names) allowed.push_back(name);
+  const std::string chosen =
+      t.get<std::string>(key, one_of(allowed), std::string(name_of(names, fallback)));
+  for (const auto& [name, v] : names)
+    if (name == chosen) return v;
+  return fallback;
+}
+
 std::string_view method_name(IntegrationMethod method) {
-  for (const auto& [name, m] : method_names)
-    if (m == method) return name;
-  return "unknown";
+  return name_of(method_names, method);
 }
 
 // CVODE's largest order per method.
@@ -484,12 +500,7 @@ std::vector<TermParams> parse_terms(const TableReader& top, const Source& source
     p.critical_load = fr->get<double>("critical_load", number(above(0.0)), defaults.critical_load);
     p.tangential_stiffness = fr->get<double>("tangential_stiffness", number(at_least(0.0)),
                                              defaults.tangential_stiffness);
-    std::vector<std::string_view> bounds;
-    for (const auto& [name, b] : bound_names) bounds.push_back(name);
-    const std::string bound =
-        fr->get<std::string>("coulomb_bound", one_of(bounds), std::string(bound_names[0].first));
-    for (const auto& [name, b] : bound_names)
-      if (name == bound) p.bound = b;
+    p.bound = get_choice(*fr, "coulomb_bound", bound_names, defaults.bound);
     p.hysteresis =
         fr->get<double>("hysteresis", number(closed_open(0.0, 0.1)), defaults.hysteresis);
     // mu = 0 is the frictionless model: no term at all, so no spring slots and no events.
@@ -506,16 +517,12 @@ NeighbourSettings parse_neighbours(const TableReader& top) {
 }
 
 IntegratorSettings parse_integrator(const TableReader& top) {
-  const auto t = top.table("integrator", {"method", "rtol", "atol", "max_steps", "max_order",
-                                          "max_step", "restart"});
+  const auto t = top.table(
+      "integrator", {"method", "rtol", "atol", "max_steps", "max_order", "max_step", "restart"});
   IntegratorSettings s;
   if (!t) return s;
-  std::vector<std::string_view> names;
-  for (const auto& [name, m] : method_names) names.push_back(name);
-  const std::string method =
-      t->get<std::string>("method", one_of(names), std::string(method_name(s.method)));
-  for (const auto& [name, m] : method_names)
-    if (name == method) s.method = m;
+  s.method = get_choice(*t, "method", method_names, s.method);
+  const std::string method(method_name(s.method));
   s.rtol = t->get<double>("rtol", number(open(0.0, 1.0)), s.rtol);
   s.atol = t->get<double>("atol", number(at_least(0.0)), s.atol);
   s.max_steps = t->get<long>("max_steps", integer(at_least(1)), s.max_steps);
@@ -525,12 +532,7 @@ IntegratorSettings parse_integrator(const TableReader& top) {
                   " (0: the method's maximum)";
   s.max_order = t->get<int>("max_order", order, s.max_order);
   s.max_step = t->get<double>("max_step", number(at_least(0.0)), s.max_step);
-  std::vector<std::string_view> policies;
-  for (const auto& [name, p] : restart_names) policies.push_back(name);
-  const std::string restart =
-      t->get<std::string>("restart", one_of(policies), std::string(restart_name(s.restart)));
-  for (const auto& [name, p] : restart_names)
-    if (name == restart) s.restart = p;
+  s.restart = get_choice(*t, "restart", restart_names, s.restart);
   return s;
 }
 
@@ -538,12 +540,7 @@ ForceBalanceSettings parse_force_balance(const TableReader& top) {
   const auto t = top.table("force_balance", {"solver", "cg_tolerance", "cg_max_iterations"});
   ForceBalanceSettings s;
   if (!t) return s;
-  std::vector<std::string_view> names;
-  for (const auto& [name, kind] : linear_solver_names) names.push_back(name);
-  const std::string solver =
-      t->get<std::string>("solver", one_of(names), std::string(linear_solver_name(s.solver)));
-  for (const auto& [name, kind] : linear_solver_names)
-    if (name == solver) s.solver = kind;
+  s.solver = get_choice(*t, "solver", linear_solver_names, s.solver);
   s.cg_tolerance = t->get<double>("cg_tolerance", number(open(0.0, 1.0)), s.cg_tolerance);
   s.cg_max_iterations = t->get<int>("cg_max_iterations", integer(at_least(1)), s.cg_max_iterations);
   return s;
@@ -614,14 +611,12 @@ nlohmann::json terms_json(const std::vector<TermParams>& terms) {
       out[std::string(lubrication_name)] = {{"delta", lub->delta}, {"max_gap", lub->max_gap}};
     } else {
       const auto& f = std::get<FrictionParams>(term);
-      std::string bound;
-      for (const auto& [name, b] : bound_names)
-        if (b == f.bound) bound = name;
-      out[std::string(friction_name)] = {{"mu", f.mu},
-                                         {"critical_load", f.critical_load},
-                                         {"tangential_stiffness", f.tangential_stiffness},
-                                         {"coulomb_bound", bound},
-                                         {"hysteresis", f.hysteresis}};
+      out[std::string(friction_name)] = {
+          {"mu", f.mu},
+          {"critical_load", f.critical_load},
+          {"tangential_stiffness", f.tangential_stiffness},
+          {"coulomb_bound", std::string(name_of(bound_names, f.bound))},
+          {"hysteresis", f.hysteresis}};
     }
   }
   return out;
@@ -687,7 +682,7 @@ nlohmann::json to_json(const RunSetup& setup) {
         {"max_steps", integrator.max_steps},
         {"max_order", integrator.max_order},
         {"max_step", integrator.max_step},
-        {"restart", std::string(restart_name(integrator.restart))}}},
+        {"restart", std::string(name_of(restart_names, integrator.restart))}}},
       {"force_balance",
        {{"solver", std::string(linear_solver_name(setup.force_balance.solver))},
         {"cg_tolerance", setup.force_balance.cg_tolerance},
