@@ -419,8 +419,8 @@ TEST(SceneFile, JsonEchoOfAFileSource) {
 namespace thicken {
 namespace {
 
-TEST(SceneFile, StressControlLubricationAndForceBalanceParse) {
-  const std::string text = R"(
+// A stress-controlled, lubricated, frictional scene; with() edits it in one place.
+constexpr const char* kStressScene = R"(
 [particles]
 count = 100
 volume_fraction = 0.5
@@ -428,60 +428,74 @@ volume_fraction = 0.5
 mode = "stress"
 shear_stress = 3.5
 [terms.stokes_drag]
+[terms.contact_spring]
 [terms.lubrication]
 delta = 1e-4
 max_gap = 0.3
+[terms.friction]
+mu = 0.5
+coulomb_bound = "mu_fn_minus_fstar"
 [force_balance]
-solver = "cg"
+solver = "ldlt"
 cg_tolerance = 1e-10
+[integrator]
+restart = "every_event"
 [run]
 strain = 1
 )";
-  const RunSetup s = parse_scene(text, "test.toml");
+
+std::string with(const std::string& from, const std::string& to) {
+  std::string t = kStressScene;
+  const auto at = t.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  if (at != std::string::npos) t.replace(at, from.size(), to);
+  return t;
+}
+
+TEST(SceneFile, StressControlLubricationFrictionAndForceBalanceParse) {
+  const RunSetup s = parse_scene(kStressScene, "test.toml");
   ASSERT_TRUE(std::holds_alternative<StressControl>(s.scene.control));
   EXPECT_EQ(std::get<StressControl>(s.scene.control).shear_stress, 3.5);
-  ASSERT_EQ(s.scene.terms.size(), 2u);
-  const auto& lub = std::get<LubricationParams>(s.scene.terms[1]);
+  ASSERT_EQ(s.scene.terms.size(), 4u);
+  const auto& lub = std::get<LubricationParams>(s.scene.terms[2]);
   EXPECT_EQ(lub.delta, 1e-4);
   EXPECT_EQ(lub.max_gap, 0.3);
-  EXPECT_EQ(s.force_balance.solver, LinearSolverKind::cg);
+  const auto& friction = std::get<FrictionParams>(s.scene.terms[3]);
+  EXPECT_EQ(friction.mu, 0.5);
+  EXPECT_EQ(friction.bound, CoulombBound::excess_load);
+  EXPECT_EQ(s.force_balance.solver, LinearSolverKind::ldlt);
   EXPECT_EQ(s.force_balance.cg_tolerance, 1e-10);
+  EXPECT_EQ(s.integrator.restart, RestartPolicy::every_event);
   const auto json = to_json(s);
   EXPECT_EQ(json["control"]["mode"], "stress");
   EXPECT_EQ(json["terms"]["lubrication"]["delta"], 1e-4);
-  EXPECT_EQ(json["force_balance"]["solver"], "cg");
+  EXPECT_EQ(json["terms"]["friction"]["coulomb_bound"], "mu_fn_minus_fstar");
+  EXPECT_EQ(json["force_balance"]["solver"], "ldlt");
+  EXPECT_EQ(json["integrator"]["restart"], "every_event");
 }
 
-TEST(SceneFile, RefusesBadLubricationAndForceBalanceValues) {
-  const std::string base = R"(
-[particles]
-count = 100
-volume_fraction = 0.5
-[control]
-mode = "stress"
-shear_stress = 3.5
-[terms.stokes_drag]
-[terms.lubrication]
-delta = 1e-3
-[force_balance]
-solver = "ldlt"
-[run]
-strain = 1
-)";
-  auto with = [&](const std::string& from, const std::string& to) {
-    std::string t = base;
-    t.replace(t.find(from), from.size(), to);
-    return t;
-  };
-  EXPECT_TRUE(refused(with("delta = 1e-3", "delta = 0"), "terms.lubrication.delta", "0"));
-  EXPECT_TRUE(refused(with("delta = 1e-3", "delta = 1e-3\nmax_gap = -1"),
-                      "terms.lubrication.max_gap", "-1"));
+TEST(SceneFile, FrictionWithMuZeroIsNoTermAndNeedsTheContactSpring) {
+  const RunSetup none = parse_scene(with("mu = 0.5", "mu = 0"), "test.toml");
+  for (const auto& t : none.scene.terms) EXPECT_FALSE(std::holds_alternative<FrictionParams>(t));
+  EXPECT_TRUE(refused(with("[terms.contact_spring]\n", ""), "terms.friction", "(a table)"));
+}
+
+TEST(SceneFile, RefusesBadLubricationFrictionAndForceBalanceValues) {
+  EXPECT_TRUE(refused(with("delta = 1e-4", "delta = 0"), "terms.lubrication.delta", "0"));
+  EXPECT_TRUE(refused(with("max_gap = 0.3", "max_gap = -1"), "terms.lubrication.max_gap", "-1"));
+  EXPECT_TRUE(refused(with("max_gap = 0.3", "range = 1"), "terms.lubrication.range", "1"));
+  EXPECT_TRUE(refused(with("mu = 0.5", "mu = -1"), "terms.friction.mu", "-1"));
+  EXPECT_TRUE(refused(with("mu = 0.5", "mu = 0.5\ncritical_load = 0"),
+                      "terms.friction.critical_load", "0"));
   EXPECT_TRUE(
-      refused(with("delta = 1e-3", "delta = 1e-3\nrange = 1"), "terms.lubrication.range", "1"));
+      refused(with("\"mu_fn_minus_fstar\"", "\"mu\""), "terms.friction.coulomb_bound", "\"mu\""));
+  EXPECT_TRUE(
+      refused(with("mu = 0.5", "mu = 0.5\nhysteresis = 0.5"), "terms.friction.hysteresis", "0.5"));
   EXPECT_TRUE(
       refused(with("solver = \"ldlt\"", "solver = \"lu\""), "force_balance.solver", "\"lu\""));
   EXPECT_TRUE(
-      refused(with("solver = \"ldlt\"", "cg_tolerance = 2"), "force_balance.cg_tolerance", "2"));
+      refused(with("cg_tolerance = 1e-10", "cg_tolerance = 2"), "force_balance.cg_tolerance", "2"));
+  EXPECT_TRUE(refused(with("\"every_event\"", "\"never\""), "integrator.restart", "\"never\""));
 }
 
 }  // namespace
