@@ -55,7 +55,8 @@ struct ConfigurationSource {
 // One row of timeseries.csv as (column, value); the stress parts and the friction columns depend
 // on the scene's terms (docs/user-guide.md).
 std::vector<std::pair<std::string, double>> timeseries_entries(const Observation& o,
-                                                               const IntegratorStatistics& s) {
+                                                               const IntegratorStatistics& s,
+                                                               double wall_seconds) {
   const Mat3& total = o.total_stress;
   std::vector<std::pair<std::string, double>> e = {{"strain", o.strain},
                                                    {"time", o.time},
@@ -85,25 +86,28 @@ std::vector<std::pair<std::string, double>> timeseries_entries(const Observation
   }
   e.insert(e.end(), {{"largest_overlap", o.largest_overlap},
                      {"steps", static_cast<double>(s.steps)},
-                     {"rhs_evals", static_cast<double>(s.rhs_evals)}});
+                     {"rhs_evals", static_cast<double>(s.rhs_evals)},
+                     {"wall_seconds", wall_seconds}});
   return e;
 }
 
 std::vector<std::string> timeseries_columns(const Observation& o) {
   std::vector<std::string> c;
-  for (const auto& [name, value] : timeseries_entries(o, {})) c.push_back(name);
+  for (const auto& [name, value] : timeseries_entries(o, {}, 0.0)) c.push_back(name);
   return c;
 }
 
-std::vector<double> timeseries_row(const Observation& o, const IntegratorStatistics& s) {
+std::vector<double> timeseries_row(const Observation& o, const IntegratorStatistics& s,
+                                   double wall_seconds) {
   std::vector<double> row;
-  for (const auto& [name, value] : timeseries_entries(o, s)) row.push_back(value);
+  for (const auto& [name, value] : timeseries_entries(o, s, wall_seconds)) row.push_back(value);
   return row;
 }
 
 // Columns that are counters or coordinates, not observables: not averaged.
 bool is_averaged(const std::string& column) {
-  return column != "strain" && column != "time" && column != "steps" && column != "rhs_evals";
+  return column != "strain" && column != "time" && column != "steps" && column != "rhs_evals" &&
+         column != "wall_seconds";
 }
 
 nlohmann::json solver_json(const IntegratorStatistics& s) {
@@ -198,7 +202,7 @@ nlohmann::json run_simulation(const RunSetup& setup, const Configuration& initia
   CsvWriter timeseries(dir / "timeseries.csv", timeseries_columns(first));
   std::map<std::string, std::vector<double>> window_samples;
   auto record = [&](const Observation& o) {
-    const auto row = timeseries_row(o, integrator.statistics());
+    const auto row = timeseries_row(o, integrator.statistics(), seconds_since(wall0));
     timeseries.write_row(row);
     const double done = o.strain - strain0;
     if (!setup.average.contains(done + 1e-12) && !setup.average.contains(done - 1e-12)) return;
