@@ -30,7 +30,6 @@ class ResistanceMatrix {
   std::size_t dimension() const { return 6 * diagonal_.size(); }
   const std::vector<Mat6>& diagonal() const { return diagonal_; }
   const std::vector<OffDiagonal>& off_diagonal() const { return off_diagonal_; }
-  bool is_diagonal() const { return off_diagonal_.empty(); }
 
   // y = R x for 6N vectors.
   void multiply(const Eigen::VectorXd& x, Eigen::VectorXd& y) const;

@@ -89,7 +89,6 @@ class SuspensionDynamics final : public OdeSystem {
   const Particles& particles() const { return particles_; }
   const LeesEdwardsBox& box() const { return box_; }
   std::size_t neighbour_builds() const { return neighbours_.build_count(); }
-  std::size_t pair_count() const { return neighbours_.pairs().size(); }
   bool has_resistance_terms() const { return has_resistance_; }
   const ResistanceSolverStatistics* solver_statistics() const {
     return solver_ ? &solver_->statistics() : nullptr;
