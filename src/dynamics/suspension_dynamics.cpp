@@ -249,15 +249,6 @@ Mat3 SuspensionDynamics::stresslet_sum(std::size_t term, const Eigen::VectorXd& 
   return s;
 }
 
-double SuspensionDynamics::stresslet_xz(const Eigen::VectorXd& velocity,
-                                        double strain_rate_scale) const {
-  const Mat3 e = strain_rate_scale * unit_shear_strain();
-  double xz = 0.0;
-  for (std::size_t k = 0; k < pair_terms_.size(); ++k)
-    if (pair_terms_[k]->has_pair_resistance()) xz += stresslet_sum(k, velocity, e)(0, 2);
-  return xz;
-}
-
 void SuspensionDynamics::solve_hydrodynamic() {
   const auto n6 = 6 * static_cast<Eigen::Index>(particles_.size());
   resistance_.reset(drag_translational_, drag_rotational_);
@@ -289,8 +280,19 @@ void SuspensionDynamics::solve_hydrodynamic() {
     contact_xz += 0.5 * (w(0, 2) + w(2, 0));
   }
   contact_xz += 0.5 * (friction_virial_(0, 2) + friction_virial_(2, 0));
-  const double s_h = units::eta0 + stresslet_xz(velocity_strain_, 1.0) / volume;
-  const double s_c = (contact_xz + stresslet_xz(velocity_contact_, 0.0)) / volume;
+  // Stresslets by reciprocity (R_SU = R_FE^T): E_hat : (-R_SU dU) = -(R_FE : E_hat) . dU, so
+  // each part costs a dot product; only R_SE : E_hat needs a pass over the pairs.
+  const Mat3 e_hat = unit_shear_strain();
+  const Vec6 at_rest = Vec6::Zero();
+  double strain_stresslet_xz = 0.0;
+  for (std::size_t p = 0; p < contributions_.hydrodynamics.size(); ++p) {
+    const auto& h = contributions_.hydrodynamics[p];
+    const auto* term = pair_terms_[contributions_.hydrodynamics_term[p]];
+    strain_stresslet_xz += term->pair_stresslet(h, at_rest, at_rest, e_hat)(0, 2);
+  }
+  const double s_h =
+      units::eta0 + (strain_stresslet_xz - forcing_strain_.dot(velocity_strain_)) / volume;
+  const double s_c = (contact_xz - forcing_strain_.dot(velocity_contact_)) / volume;
   shear_rate_ = (control_values(control_).stress - s_c) / s_h;
   velocity_ = shear_rate_ * velocity_strain_ + velocity_contact_;
 }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include <Eigen/Geometry>  // cross products
 
@@ -71,15 +72,8 @@ constexpr std::size_t k12 = 1;
 constexpr std::size_t k21 = 2;
 constexpr std::size_t k22 = 3;
 
-}  // namespace
-
-LubricationCoefficients lubrication_coefficients(double radius_i, double radius_j,
-                                                 double reduced_gap, double delta) {
-  // M4: s < 0 is clamped to 0, so the resistance through contact is that of s = 0 (1/delta).
-  const double gap = std::max(reduced_gap, 0.0) + delta;
-  const double c1 = 1.0 / gap;
-  const double c_log = gap < 1.0 ? std::log(1.0 / gap) : 0.0;
-
+// The gap-independent prefactors of the coefficients for radii (a_i, a_j).
+LubricationCoefficients prefactors(double radius_i, double radius_j) {
   // Dimensional prefactors in 6 pi eta0 = 1 units (M1): 6 pi eta a -> a, 4 pi eta a^2 ->
   // (2/3) a^2, 8 pi eta a^3 -> (4/3) a^3, (20/3) pi eta a^3 -> (10/9) a^3. The 12 and 21 entries
   // are scaled by the mean radius (a_i + a_j)/2 (J&O 1984; LF-DEM Lubrication.cpp 165-294).
@@ -117,6 +111,33 @@ LubricationCoefficients lubrication_coefficients(double radius_i, double radius_
           (5.0 / 36.0) * sum3 * (8.0 / (p * p * p)) * g5_ym(l),
           (10.0 / 9.0) * aj * aj * aj * g2_ym(li)};
 
+  return c;
+}
+
+}  // namespace
+
+LubricationCoefficients lubrication_coefficients(double radius_i, double radius_j,
+                                                 double reduced_gap, double delta) {
+  // A suspension has a few distinct radius pairs: their prefactors (a dozen pow calls) are
+  // computed once per thread and reused, keyed by the exact radii.
+  struct Cached {
+    double radius_i, radius_j;
+    LubricationCoefficients c;
+  };
+  thread_local std::vector<Cached> cache;
+  const Cached* hit = nullptr;
+  for (const Cached& e : cache)
+    if (e.radius_i == radius_i && e.radius_j == radius_j) hit = &e;
+  if (!hit) {
+    if (cache.size() >= 16) cache.clear();  // a polydisperse scene: keep the cache small
+    cache.push_back({radius_i, radius_j, prefactors(radius_i, radius_j)});
+    hit = &cache.back();
+  }
+  LubricationCoefficients c = hit->c;
+  // M4: s < 0 is clamped to 0, so the resistance through contact is that of s = 0 (1/delta).
+  const double gap = std::max(reduced_gap, 0.0) + delta;
+  const double c1 = 1.0 / gap;
+  const double c_log = gap < 1.0 ? std::log(1.0 / gap) : 0.0;
   // M4 regularisation: X functions ~ 1/(s + delta), Y functions ~ log(1/(s + delta)).
   for (auto* e : {&c.XA, &c.XG, &c.XM}) scale(*e, c1);
   for (auto* e : {&c.YA, &c.YB, &c.YC, &c.YG, &c.YH, &c.YM}) scale(*e, c_log);

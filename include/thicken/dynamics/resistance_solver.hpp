@@ -27,7 +27,7 @@ struct ResistanceSolverStatistics {
   long factorizations = 0;     // numeric factorisations (or preconditioner setups for cg)
   long symbolic_analyses = 0;  // pattern analyses (direct solvers)
   long solves = 0;
-  long cg_iterations = 0;
+  long cg_iterations = 0;            // passes over the matrix (paired solves share one pass)
   std::size_t matrix_non_zeros = 0;  // of the last matrix (full symmetric count)
   std::size_t factor_non_zeros = 0;  // of the last factor (direct solvers)
   double factorize_seconds = 0.0;

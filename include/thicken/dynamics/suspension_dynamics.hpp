@@ -99,7 +99,6 @@ class SuspensionDynamics final : public OdeSystem {
   // Everything a right-hand side or an observation needs: forces, velocities, rate, stress parts.
   void evaluate(std::span<const double> y, bool want_stress);
   void solve_hydrodynamic();
-  double stresslet_xz(const Eigen::VectorXd& velocity, double strain_rate_scale) const;
   Mat3 stresslet_sum(std::size_t term, const Eigen::VectorXd& velocity, const Mat3& e) const;
   std::size_t spring_offset() const { return 3 * particles_.size() + 1; }
   Vec3 spring(std::span<const double> y, std::size_t slot) const {
