@@ -67,6 +67,19 @@ int run_command(const RunArguments& args) {
   if (summary.contains("eta_r") && summary["eta_r"]["mean"].is_number())
     std::cout << "eta_r = " << summary["eta_r"]["mean"].get<double>() << " (steady-state mean), "
               << summary["wall_seconds"].get<double>() << " s\n";
+  const auto& steady = summary["steady_state"];
+  for (const char* column : {"eta_r", "f"}) {
+    if (!steady.contains(column) || steady[column]["steady"].get<bool>()) continue;
+    const auto& c = steady[column];
+    std::cerr << "thicken: warning: " << column << " is not steady over the averaging window";
+    if (c["drift_error"].is_number())
+      std::cerr << " (its halves' means " << c["first_half"].get<double>() << " and "
+                << c["second_half"].get<double>() << " differ by more than 3 errors, "
+                << c["drift_error"].get<double>() << ")";
+    else
+      std::cerr << " (too few samples in the window to tell)";
+    std::cerr << "; lengthen [run] strain or move average_from later\n";
+  }
   return 0;
 }
 

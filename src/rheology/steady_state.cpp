@@ -42,4 +42,16 @@ MeanWithError block_average(std::span<const double> values, int blocks) {
   return r;
 }
 
+SteadyStateCheck check_steady_state(std::span<const double> values, double tolerance, int blocks) {
+  SteadyStateCheck c;
+  const std::size_t half = values.size() / 2;
+  c.first_half = block_average(values.subspan(0, half), blocks);
+  c.second_half = block_average(values.subspan(values.size() - half), blocks);
+  c.drift = c.second_half.mean - c.first_half.mean;
+  c.drift_error = std::hypot(c.first_half.sem, c.second_half.sem);
+  // A zero error with a zero drift (a constant series) is steady; NaN compares false.
+  c.steady = values.size() >= 8 && std::abs(c.drift) <= tolerance * c.drift_error;
+  return c;
+}
+
 }  // namespace thicken

@@ -296,6 +296,21 @@ nlohmann::json run_simulation(const RunSetup& setup, const Configuration& initia
     summary[column] = {{"mean", m.mean},
                        {"sem", std::isnan(m.sem) ? nlohmann::json() : nlohmann::json(m.sem)}};
   }
+  // Steady state (M9): the halves of the window must agree for the viscosity and f.
+  nlohmann::json steady = {{"tolerance_errors", 3.0}, {"steady", true}};
+  for (const char* column : {"eta_r", "f"}) {
+    const auto it = window_samples.find(column);
+    if (it == window_samples.end()) continue;
+    const SteadyStateCheck c = check_steady_state(it->second);
+    auto number = [](double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(); };
+    steady[column] = {{"first_half", number(c.first_half.mean)},
+                      {"second_half", number(c.second_half.mean)},
+                      {"drift", number(c.drift)},
+                      {"drift_error", number(c.drift_error)},
+                      {"steady", c.steady}};
+    steady["steady"] = steady["steady"].get<bool>() && c.steady;
+  }
+  summary["steady_state"] = steady;
   const auto stats = integrator.statistics();
   summary["solver"] = solver_json(stats);
   summary["solver"]["method"] = setup.integrator.method == IntegrationMethod::bdf ? "bdf" : "adams";

@@ -52,5 +52,28 @@ TEST(BlockAverage, TooFewSamplesHaveNoError) {
   EXPECT_TRUE(std::isnan(block_average(std::vector<double>{}).mean));
 }
 
+TEST(SteadyStateCheck, AcceptsStationaryNoiseAndFlagsADrift) {
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> g(0.0, 1.0);
+  int flagged_stationary = 0, flagged_drifting = 0;
+  const int series = 200, n = 100;
+  for (int s = 0; s < series; ++s) {
+    std::vector<double> stationary(n), drifting(n);
+    double ar = 0.0;
+    for (int i = 0; i < n; ++i) {
+      ar = 0.5 * ar + g(rng);  // correlated, as successive outputs of a run are
+      stationary[i] = 20.0 + ar;
+      drifting[i] = 20.0 + ar + 0.2 * i;  // a viscosity still rising through the window
+    }
+    flagged_stationary += !check_steady_state(stationary).steady;
+    flagged_drifting += !check_steady_state(drifting).steady;
+  }
+  EXPECT_LT(flagged_stationary, series / 10);  // a 3-error criterion rarely flags noise
+  EXPECT_EQ(flagged_drifting, series);
+  const auto c = check_steady_state(std::vector<double>(4, 1.0));
+  EXPECT_FALSE(c.steady);  // too short to tell
+  EXPECT_TRUE(check_steady_state(std::vector<double>(40, 1.0)).steady);
+}
+
 }  // namespace
 }  // namespace thicken
