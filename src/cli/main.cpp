@@ -1,4 +1,4 @@
-// The `thicken` command. Subcommands: run.
+// The `thicken` command. Subcommands: run, sweep, analyze.
 #include <CLI/CLI.hpp>
 
 #include <unistd.h>
@@ -6,6 +6,7 @@
 #include <iostream>
 
 #include "run_command.hpp"
+#include "sweep_command.hpp"
 #include "thicken/core/error.hpp"
 #include "thicken/core/version.hpp"
 
@@ -15,6 +16,8 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   thicken::cli::RunArguments run_args;
   CLI::App* run = thicken::cli::add_run_command(app, run_args);
+  thicken::cli::SweepArguments sweep_args;
+  CLI::App* sweep = thicken::cli::add_sweep_command(app, sweep_args);
 
   try {
     app.parse(argc, argv);
@@ -23,6 +26,7 @@ int main(int argc, char** argv) {
   }
   try {
     if (run->parsed()) return thicken::cli::run_command(run_args);
+    if (sweep->parsed()) return thicken::cli::sweep_command(sweep_args);
   } catch (const thicken::InputError& e) {
     std::cerr << "thicken: error: " << e.what() << '\n';
     return 2;

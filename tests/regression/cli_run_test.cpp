@@ -1,6 +1,8 @@
 // The `thicken run` command end to end on a tiny scene: outputs, refusals, exit codes.
 #include <gtest/gtest.h>
 
+#include "support/cli_runner.hpp"
+
 #include <sys/wait.h>
 #include <unistd.h>
 #include <cstdlib>
@@ -14,30 +16,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct Result {
-  int exit_code;
-  std::string output;  // stdout and stderr
-};
-
-Result run_cli(const std::string& args) {
-  const fs::path log =
-      fs::temp_directory_path() / ("thicken_cli_" + std::to_string(::getpid()) + ".log");
-  const std::string cmd = std::string(THICKEN_CLI) + " " + args + " > " + log.string() + " 2>&1";
-  const int status = std::system(cmd.c_str());
-  std::ifstream in(log);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  fs::remove(log);
-  return {WEXITSTATUS(status), ss.str()};
-}
-
-fs::path fresh_dir(const std::string& name) {
-  const fs::path d =
-      fs::temp_directory_path() / ("thicken_test_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
+using thicken::test::fresh_dir;
+using thicken::test::Result;
+using thicken::test::run_cli;
 
 const char* kTinyScene = R"(
 [particles]

@@ -1,0 +1,47 @@
+#pragma once
+// flowcurve.csv: one row per run of a sweep, its steady-state means and standard errors (M9).
+// Columns: run, control ("stress" or "rate"), control_value, xi, phi, seed, then for each
+// observable X in sigma (sigma_xz / sigma0), eta_r, f, f_11, f_12, f_22, Z, N1, N2, pressure,
+// shear_rate the pair X, X_sem; then steady (1 if eta_r and f passed the steady-state check, else
+// 0) and wall_seconds. Empty cells are quantities a run did not measure.
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "thicken/rheology/flow_curve.hpp"
+
+namespace thicken {
+
+struct FlowCurveRow {
+  std::string run;
+  nlohmann::json summary;  // the run's summary.json
+};
+
+// The observables of the table, in column order (each followed by its _sem column).
+const std::vector<std::string>& flow_curve_observables();
+
+// Writes the table (to a temporary file, then renamed: a reader never sees half a table).
+void write_flow_curve(const std::filesystem::path& path, const std::vector<FlowCurveRow>& rows);
+
+// Reads a flowcurve.csv for analysis. Needs the columns sigma, xi, phi, eta_r and f; the errors
+// and f_ij are optional (0 when absent). Malformed input is an InputError naming the file, line
+// and column.
+std::vector<FlowCurvePoint> read_flow_curve(const std::filesystem::path& path);
+
+// A CSV file as a header and rows of cells, for the readers above and of experimental curves.
+struct CsvTable {
+  std::vector<std::string> header;
+  std::vector<std::vector<std::string>> rows;
+  std::vector<int> lines;  // the file line of each row
+  // Index of a column, -1 if absent.
+  int column(const std::string& name) const;
+};
+CsvTable read_csv(const std::filesystem::path& path);
+// The number in cell (row, column); an InputError naming file, line and column if it is not one.
+// An empty cell reads as NaN when empty_allowed.
+double csv_number(const CsvTable& t, const std::filesystem::path& path, std::size_t row, int column,
+                  bool empty_allowed = false);
+
+}  // namespace thicken

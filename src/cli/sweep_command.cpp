@@ -1,0 +1,150 @@
+#include "sweep_command.hpp"
+
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <chrono>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <sstream>
+
+#include "thicken/core/error.hpp"
+#include "thicken/simulation/sweep.hpp"
+
+extern char** environ;
+
+namespace thicken::cli {
+namespace {
+
+std::filesystem::path own_executable() {
+  return std::filesystem::read_symlink("/proc/self/exe");
+}
+
+// Starts `thicken run` for one run, its output going to the run's log. Returns the pid.
+pid_t start_run(const SweepPlan& plan, const SweepRun& run, const std::filesystem::path& exe) {
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  const std::string log = plan.log_path(run).string();
+  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log.c_str(),
+                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
+  std::vector<std::string> args = {exe.string(),
+                                   "run",
+                                   plan.scene_path(run).string(),
+                                   "--out",
+                                   plan.run_directory(run).string(),
+                                   "--force",
+                                   "--quiet"};
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  pid_t pid = 0;
+  const int rc = posix_spawn(&pid, exe.c_str(), &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  if (rc != 0) throw Error("cannot start " + exe.string() + ": " + std::strerror(rc));
+  return pid;
+}
+
+std::string summary_line(const SweepPlan& plan, const SweepRun& run) {
+  std::ifstream in(plan.run_directory(run) / "summary.json");
+  const auto s = nlohmann::json::parse(in, nullptr, false);
+  if (s.is_discarded() || !s.contains("eta_r")) return "";
+  std::ostringstream o;
+  if (s["eta_r"]["mean"].is_number()) o << "eta_r = " << s["eta_r"]["mean"].get<double>();
+  if (s.contains("f") && s["f"]["mean"].is_number()) o << ", f = " << s["f"]["mean"].get<double>();
+  if (s.contains("wall_seconds")) o << ", " << s["wall_seconds"].get<double>() << " s";
+  if (s.contains("steady_state") && !s["steady_state"].value("steady", true)) o << " (not steady)";
+  return o.str();
+}
+
+}  // namespace
+
+CLI::App* add_sweep_command(CLI::App& app, SweepArguments& args) {
+  CLI::App* sweep = app.add_subcommand("sweep", "Run every combination of a sweep file");
+  sweep->add_option("sweep", args.sweep, "Sweep file (TOML)")->required();
+  sweep->add_option("--jobs,-j", args.jobs, "Runs at a time (default: the file's jobs, or 2)")
+      ->check(CLI::Range(1, 1024));
+  sweep->add_option("--emit", args.emit, "Write a batch script instead of running: slurm")
+      ->check(CLI::IsMember({"slurm"}));
+  sweep->add_flag("--collect", args.collect, "Only assemble flowcurve.csv from finished runs");
+  return sweep;
+}
+
+int sweep_command(const SweepArguments& args) {
+  const SweepPlan plan = read_sweep_file(args.sweep);  // every run's scene validated here
+  const auto exe = own_executable();
+  std::cerr << "thicken sweep: " << plan.runs.size() << " runs in " << plan.directory.string()
+            << '\n';
+  if (!args.emit.empty()) {
+    const auto script = write_slurm_files(plan, exe);
+    std::cout << "wrote " << script.string() << " (" << plan.runs.size()
+              << " array tasks) and commands.txt; submit with sbatch, then run `thicken sweep "
+              << args.sweep << " --collect`\n";
+    return 0;
+  }
+  std::vector<std::string> missing;
+  if (args.collect) {
+    collect_flow_curve(plan, missing);
+    std::cout << "wrote " << (plan.directory / "flowcurve.csv").string() << " ("
+              << plan.runs.size() - missing.size() << " of " << plan.runs.size() << " runs)\n";
+    for (const auto& m : missing) std::cerr << "thicken sweep: not complete: " << m << '\n';
+    return missing.empty() ? 0 : 1;
+  }
+
+  write_sweep_scenes(plan);
+  const int jobs = args.jobs > 0 ? args.jobs : plan.jobs;
+  std::vector<const SweepRun*> todo;
+  for (const auto& r : plan.runs) {
+    if (run_is_complete(plan, r))
+      std::cerr << "thicken sweep: " << r.name << ": complete, skipped\n";
+    else
+      todo.push_back(&r);
+  }
+  std::map<pid_t, const SweepRun*> running;
+  std::vector<std::string> failed;
+  std::size_t next = 0, done = 0;
+  const auto t0 = std::chrono::steady_clock::now();
+  while (next < todo.size() || !running.empty()) {
+    while (next < todo.size() && static_cast<int>(running.size()) < jobs) {
+      const SweepRun* r = todo[next++];
+      running[start_run(plan, *r, exe)] = r;
+      std::cerr << "thicken sweep: " << r->name << ": started\n";
+    }
+    int status = 0;
+    const pid_t pid = waitpid(-1, &status, 0);
+    if (pid < 0) {
+      if (errno == EINTR) continue;
+      throw Error(std::string("waitpid: ") + std::strerror(errno));
+    }
+    const auto it = running.find(pid);
+    if (it == running.end()) continue;
+    const SweepRun* r = it->second;
+    running.erase(it);
+    ++done;
+    const double minutes =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / 60.0;
+    const bool ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
+    std::cerr << "thicken sweep: " << r->name << ": "
+              << (ok ? "done, " + summary_line(plan, *r)
+                     : "FAILED (see " + plan.log_path(*r).string() + ")")
+              << "  [" << done << "/" << todo.size() << " in " << minutes << " min]\n";
+    if (!ok) failed.push_back(r->name);
+    if (WIFSIGNALED(status) && (WTERMSIG(status) == SIGINT || WTERMSIG(status) == SIGTERM)) {
+      // The user interrupted the sweep: stop starting runs; complete ones are kept.
+      next = todo.size();
+    }
+  }
+  collect_flow_curve(plan, missing);
+  std::cout << "wrote " << (plan.directory / "flowcurve.csv").string() << " ("
+            << plan.runs.size() - missing.size() << " of " << plan.runs.size() << " runs)\n";
+  for (const auto& f : failed) std::cerr << "thicken sweep: failed: " << f << '\n';
+  return failed.empty() && missing.empty() ? 0 : 1;
+}
+
+}  // namespace thicken::cli

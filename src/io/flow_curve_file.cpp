@@ -1,0 +1,162 @@
+#include "thicken/io/flow_curve_file.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <sstream>
+
+#include "thicken/core/error.hpp"
+#include "thicken/io/number_text.hpp"
+
+namespace thicken {
+namespace {
+
+std::string cell(const nlohmann::json& j) {
+  if (j.is_number()) return exact_text(j.get<double>());
+  return "";
+}
+
+// The mean and sem of one observable in a summary, as two cells.
+std::string mean_and_sem(const nlohmann::json& summary, const std::string& key) {
+  if (!summary.contains(key) || !summary[key].is_object()) return ",";
+  return cell(summary[key]["mean"]) + "," + cell(summary[key]["sem"]);
+}
+
+}  // namespace
+
+const std::vector<std::string>& flow_curve_observables() {
+  static const std::vector<std::string> names = {
+      "sigma", "eta_r", "f", "f_11", "f_12", "f_22", "Z", "N1", "N2", "pressure", "shear_rate"};
+  return names;
+}
+
+void write_flow_curve(const std::filesystem::path& path, const std::vector<FlowCurveRow>& rows) {
+  const std::filesystem::path tmp = path.string() + ".tmp";
+  {
+    std::ofstream out(tmp);
+    if (!out) throw Error("cannot write " + tmp.string());
+    out << "run,control,control_value,xi,phi,seed";
+    for (const auto& name : flow_curve_observables()) out << ',' << name << ',' << name << "_sem";
+    out << ",steady,wall_seconds\n";
+    for (const auto& r : rows) {
+      const auto& s = r.summary;
+      const auto& scene = s["scene"];
+      const auto& control = scene["control"];
+      const auto& particles = scene["particles"];
+      const bool stress = control.value("mode", "") == "stress";
+      out << r.run << ',' << (stress ? "stress" : "rate") << ','
+          << cell(control[stress ? "shear_stress" : "shear_rate"]) << ','
+          << cell(particles.value("small_fraction", nlohmann::json())) << ','
+          << cell(particles.value("volume_fraction", nlohmann::json())) << ','
+          << cell(particles.value("seed", nlohmann::json()));
+      for (const auto& name : flow_curve_observables())
+        out << ',' << mean_and_sem(s, name == "sigma" ? "sigma_xz" : name);
+      const bool steady = s.contains("steady_state") && s["steady_state"].value("steady", false);
+      out << ',' << (steady ? 1 : 0) << ',' << cell(s.value("wall_seconds", nlohmann::json()))
+          << '\n';
+    }
+    if (!out) throw Error("writing " + tmp.string() + " failed (disk full?)");
+  }
+  std::filesystem::rename(tmp, path);
+}
+
+int CsvTable::column(const std::string& name) const {
+  for (std::size_t k = 0; k < header.size(); ++k)
+    if (header[k] == name) return static_cast<int>(k);
+  return -1;
+}
+
+CsvTable read_csv(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError("cannot read " + path.string() + ": no such file or not readable");
+  CsvTable t;
+  std::string line;
+  int number = 0;
+  auto split = [](const std::string& s) {
+    std::vector<std::string> cells;
+    std::stringstream ss(s);
+    std::string c;
+    while (std::getline(ss, c, ',')) cells.push_back(c);
+    if (!s.empty() && s.back() == ',') cells.emplace_back();
+    return cells;
+  };
+  while (std::getline(in, line)) {
+    ++number;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.empty() || line[0] == '#') continue;
+    if (t.header.empty()) {
+      t.header = split(line);
+      continue;
+    }
+    auto cells = split(line);
+    if (cells.size() != t.header.size())
+      throw InputError(path.string() + ", line " + std::to_string(number) + ": " +
+                       std::to_string(cells.size()) + " cells, the header has " +
+                       std::to_string(t.header.size()));
+    t.rows.push_back(std::move(cells));
+    t.lines.push_back(number);
+  }
+  if (t.header.empty()) throw InputError(path.string() + ": empty file, a CSV header was expected");
+  return t;
+}
+
+double csv_number(const CsvTable& t, const std::filesystem::path& path, std::size_t row, int column,
+                  bool empty_allowed) {
+  const std::string& s = t.rows[row][static_cast<std::size_t>(column)];
+  const std::string where = path.string() + ", line " + std::to_string(t.lines[row]) + ", column " +
+                            t.header[static_cast<std::size_t>(column)];
+  if (s.empty()) {
+    if (empty_allowed) return std::numeric_limits<double>::quiet_NaN();
+    throw InputError(where, "(empty)", "a number");
+  }
+  double v = 0.0;
+  const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+  if (ec != std::errc() || end != s.data() + s.size()) throw InputError(where, s, "a number");
+  return v;
+}
+
+std::vector<FlowCurvePoint> read_flow_curve(const std::filesystem::path& path) {
+  const CsvTable t = read_csv(path);
+  auto required = [&](const char* name) {
+    const int c = t.column(name);
+    if (c < 0)
+      throw InputError(path.string() + ": no column " + name +
+                       " (a flowcurve.csv needs sigma, xi, phi, eta_r and f)");
+    return c;
+  };
+  const int sigma = required("sigma"), xi = required("xi"), phi = required("phi"),
+            eta = required("eta_r"), f = required("f");
+  std::vector<FlowCurvePoint> out;
+  for (std::size_t r = 0; r < t.rows.size(); ++r) {
+    auto optional = [&](const std::string& name) {
+      const int c = t.column(name);
+      if (c < 0) return 0.0;
+      const double v = csv_number(t, path, r, c, true);
+      return std::isnan(v) ? 0.0 : v;
+    };
+    FlowCurvePoint p;
+    p.sigma = csv_number(t, path, r, sigma);
+    p.xi = csv_number(t, path, r, xi);
+    p.phi = csv_number(t, path, r, phi);
+    p.eta_r = csv_number(t, path, r, eta);
+    p.f = csv_number(t, path, r, f);
+    p.eta_r_sem = optional("eta_r_sem");
+    p.f_sem = optional("f_sem");
+    const char* types[3] = {"f_11", "f_12", "f_22"};
+    for (std::size_t k = 0; k < 3; ++k) {
+      p.f_ij[k] = optional(types[k]);
+      p.f_ij_sem[k] = optional(std::string(types[k]) + "_sem");
+    }
+    if (!(p.sigma > 0.0))
+      throw InputError(path.string() + ", line " + std::to_string(t.lines[r]) + ", column sigma",
+                       exact_text(p.sigma), "a stress > 0");
+    if (!(p.eta_r > 0.0))
+      throw InputError(path.string() + ", line " + std::to_string(t.lines[r]) + ", column eta_r",
+                       exact_text(p.eta_r), "a viscosity > 0");
+    out.push_back(p);
+  }
+  return out;
+}
+
+}  // namespace thicken

@@ -1,0 +1,202 @@
+#include "thicken/io/sweep_file.hpp"
+
+#include <fstream>
+#include <sstream>
+#include <utility>
+
+#include <toml++/toml.h>
+
+#include "thicken/core/error.hpp"
+#include "thicken/io/number_text.hpp"
+#include "thicken/io/scene_file.hpp"
+
+namespace thicken {
+namespace {
+
+struct Alias {
+  const char* name;
+  const char* key;    // dotted scene key
+  const char* label;  // in run names
+  const char* mode;   // control mode it implies, or nullptr
+  const char* other;  // the control key it replaces, or nullptr
+};
+constexpr Alias aliases[] = {
+    {"shear_stress", "control.shear_stress", "stress", "stress", "shear_rate"},
+    {"shear_rate", "control.shear_rate", "rate", "rate", "shear_stress"},
+    {"xi", "particles.small_fraction", "xi", nullptr, nullptr},
+    {"phi", "particles.volume_fraction", "phi", nullptr, nullptr},
+    {"seed", "particles.seed", "seed", nullptr, nullptr},
+};
+
+const Alias* alias_of_key(const std::string& key) {
+  for (const auto& a : aliases)
+    if (key == a.name || key == a.key) return &a;
+  return nullptr;
+}
+
+struct Variable {
+  std::string key;    // dotted scene key
+  std::string label;  // in run names
+  const Alias* alias = nullptr;
+  const toml::array* array = nullptr;
+};
+
+std::string read_text(const std::filesystem::path& path, const char* what) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in || std::filesystem::is_directory(path))
+    throw InputError("cannot read " + std::string(what) + " \"" + path.string() + "\"");
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::vector<std::string> split_dots(const std::string& key) {
+  std::vector<std::string> parts;
+  std::stringstream ss(key);
+  std::string p;
+  while (std::getline(ss, p, '.')) parts.push_back(p);
+  return parts;
+}
+
+void set_value(toml::table& root, const std::string& key, const toml::node& value) {
+  const auto parts = split_dots(key);
+  toml::table* t = &root;
+  for (std::size_t k = 0; k + 1 < parts.size(); ++k) {
+    auto* next = (*t)[parts[k]].as_table();
+    if (!next) {
+      t->insert_or_assign(parts[k], toml::table{});
+      next = (*t)[parts[k]].as_table();
+    }
+    t = next;
+  }
+  value.visit([&](const auto& v) { t->insert_or_assign(parts.back(), v); });
+}
+
+std::string value_text(const toml::node& v) {
+  if (const auto* i = v.as_integer()) return std::to_string(i->get());
+  if (const auto* d = v.as_floating_point()) return exact_text(d->get());
+  std::ostringstream s;
+  v.visit([&s](const auto& x) { s << x; });
+  return s.str();
+}
+
+// Every array under [vary], with its dotted key.
+void collect(const toml::table& t, const std::string& prefix, std::vector<Variable>& out,
+             const std::filesystem::path& path) {
+  for (const auto& [k, node] : t) {
+    const std::string key =
+        prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
+    if (const auto* sub = node.as_table()) {
+      collect(*sub, key, out, path);
+      continue;
+    }
+    const auto* array = node.as_array();
+    if (!array || array->empty())
+      throw InputError(path.string() + ": vary." + key, value_text(node),
+                       "a non-empty list of values, e.g. [0.1, 1, 10]");
+    Variable v;
+    v.alias = alias_of_key(key);
+    v.key = v.alias ? v.alias->key : key;
+    v.label = v.alias ? v.alias->label : split_dots(key).back();
+    v.array = array;
+    out.push_back(std::move(v));
+  }
+}
+
+}  // namespace
+
+SweepPlan read_sweep_file(const std::filesystem::path& path) {
+  const std::string text = read_text(path, "sweep file");
+  toml::table root;
+  try {
+    root = toml::parse(text, path.string());
+  } catch (const toml::parse_error& e) {
+    throw InputError(path.string() + ", line " + std::to_string(e.source().begin.line) +
+                     ": TOML syntax error: " + std::string(e.description()));
+  }
+  for (const auto& [k, node] : root) {
+    const std::string key(k.str());
+    if (key != "base" && key != "directory" && key != "jobs" && key != "vary")
+      throw InputError(path.string() + ": " + key, value_text(node),
+                       "one of the keys base, directory, jobs, [vary]");
+  }
+  SweepPlan plan;
+  plan.sweep_file = path;
+  const auto here = path.parent_path();
+  const auto base = root["base"].value<std::string>();
+  if (!base || base->empty())
+    throw InputError(path.string() + ": base",
+                     root.contains("base") ? value_text(*root.get("base")) : "(missing)",
+                     "the path of the base scene file (a string, relative to the sweep file)");
+  const std::filesystem::path base_path = here / *base;
+  const std::string base_text = read_text(base_path, "base scene");
+  const RunSetup base_setup = read_scene_file(base_path);  // the base itself must be valid
+  (void)base_setup;
+  if (root.contains("directory")) {
+    const auto d = root["directory"].value<std::string>();
+    if (!d || d->empty())
+      throw InputError(path.string() + ": directory", value_text(*root.get("directory")),
+                       "a non-empty path (a string)");
+    plan.directory = here / *d;
+  } else {
+    plan.directory = here / path.stem();
+  }
+  if (root.contains("jobs")) {
+    const auto j = root["jobs"].value<std::int64_t>();
+    if (!j || *j < 1 || *j > 1024)
+      throw InputError(path.string() + ": jobs", value_text(*root.get("jobs")),
+                       "an integer in [1, 1024]");
+    plan.jobs = static_cast<int>(*j);
+  }
+  std::vector<Variable> vars;
+  if (const auto* vary = root["vary"].as_table()) collect(*vary, "", vars, path);
+  if (vars.empty())
+    throw InputError(path.string() + ": vary", "(missing or empty)",
+                     "a table [vary] with at least one list of values");
+
+  toml::table base_table = toml::parse(base_text, base_path.string());
+  // A relative particle file is made absolute: run scenes live in another directory.
+  if (auto file = base_table["particles"]["file"].value<std::string>()) {
+    std::filesystem::path p(*file);
+    if (p.is_relative()) {
+      base_table["particles"].as_table()->insert_or_assign(
+          "file",
+          std::filesystem::absolute(base_path.parent_path() / p).lexically_normal().string());
+    }
+  }
+  // The Cartesian product, the last variable fastest.
+  std::vector<std::size_t> index(vars.size(), 0);
+  while (true) {
+    toml::table t = base_table;
+    std::string name;
+    for (std::size_t v = 0; v < vars.size(); ++v) {
+      const toml::node& value = *vars[v].array->get(index[v]);
+      if (!value.is_number())
+        throw InputError(path.string() + ": vary." + vars[v].key, value_text(value), "numbers");
+      if (const Alias* a = vars[v].alias; a && a->mode) {
+        auto* control = t["control"].as_table();
+        if (!control) {
+          t.insert_or_assign("control", toml::table{});
+          control = t["control"].as_table();
+        }
+        control->insert_or_assign("mode", a->mode);
+        control->erase(a->other);
+      }
+      set_value(t, vars[v].key, value);
+      name += (name.empty() ? "" : "_") + vars[v].label + value_text(value);
+    }
+    std::ostringstream scene;
+    scene << "# Written by thicken sweep from " << path.filename().string() << " (base "
+          << base_path.filename().string() << ")\n"
+          << t << '\n';
+    SweepRun run{name, scene.str()};
+    parse_scene(run.scene_text, path.string() + " (run " + name + ")", base_path.parent_path());
+    plan.runs.push_back(std::move(run));
+    std::size_t v = vars.size();
+    while (v > 0 && ++index[v - 1] == vars[v - 1].array->size()) index[--v] = 0;
+    if (v == 0) break;
+  }
+  return plan;
+}
+
+}  // namespace thicken
