@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <iostream>
 
+#include "analyze_command.hpp"
 #include "run_command.hpp"
 #include "sweep_command.hpp"
 #include "thicken/core/error.hpp"
@@ -18,6 +19,8 @@ int main(int argc, char** argv) {
   CLI::App* run = thicken::cli::add_run_command(app, run_args);
   thicken::cli::SweepArguments sweep_args;
   CLI::App* sweep = thicken::cli::add_sweep_command(app, sweep_args);
+  thicken::cli::AnalyzeArguments analyze_args;
+  CLI::App* analyze = thicken::cli::add_analyze_command(app, analyze_args);
 
   try {
     app.parse(argc, argv);
@@ -27,6 +30,7 @@ int main(int argc, char** argv) {
   try {
     if (run->parsed()) return thicken::cli::run_command(run_args);
     if (sweep->parsed()) return thicken::cli::sweep_command(sweep_args);
+    if (analyze->parsed()) return thicken::cli::analyze_command(analyze_args);
   } catch (const thicken::InputError& e) {
     std::cerr << "thicken: error: " << e.what() << '\n';
     return 2;
