@@ -9,8 +9,9 @@ packages=(
   libtomlplusplus-dev nlohmann-json3-dev libcli11-dev
   libgtest-dev libbenchmark-dev
 )
-# Plotting scripts in tools/ use Debian's matplotlib and scipy (run with /usr/bin/python3).
-if [[ "${THICKEN_WITH_PLOTS:-0}" == 1 ]]; then packages+=(python3-matplotlib python3-scipy); fi
+# Plotting scripts in tools/ use Debian's matplotlib and scipy (run with /usr/bin/python3); the
+# test suite runs them. THICKEN_WITHOUT_PLOTS=1 leaves them out (their test is then skipped).
+if [[ "${THICKEN_WITHOUT_PLOTS:-0}" != 1 ]]; then packages+=(python3-matplotlib python3-scipy); fi
 
 missing=()
 for p in "${packages[@]}"; do

@@ -62,6 +62,14 @@ TEST(CliAnalyze, FitsKappaPerCompositionAndSigma0InExperimentalMode) {
   EXPECT_TRUE(a[1]["delta"]["11"].is_null());  // no large particles at xi = 1
   EXPECT_TRUE(fs::exists(d / "predictions.csv"));
   EXPECT_TRUE(fs::exists(d / "analysis.csv"));
+  // The project's plotting script makes the figures from these files.
+  if (std::system("/usr/bin/python3 -c 'import matplotlib' 2>/dev/null") == 0) {
+    const std::string plot = "/usr/bin/python3 " + std::string(THICKEN_SOURCE_DIR) +
+                             "/tools/plot_flow_curves.py " + d.string() + " > /dev/null";
+    ASSERT_EQ(std::system(plot.c_str()), 0);
+    for (const char* name : {"flow_curves", "contact_fractions", "wc_predictions", "kappa_delta"})
+      EXPECT_TRUE(fs::exists(d / "figures" / (std::string(name) + ".png"))) << name;
+  }
 
   // Experimental mode: the xi = 1 curve's f at sigma / 250 Pa, phi_0 = 0.64, phi_m = 0.89 phi_0.
   std::ofstream exp(d / "experiment.csv");

@@ -1,0 +1,180 @@
+#!/usr/bin/python3
+"""Figures of a sweep: the paper's Figs. 3a, 4a-d, 6, 7 and 8 (Guy et al. 2020) from a sweep
+directory holding flowcurve.csv and, after `thicken analyze`, analysis.json and predictions.csv.
+
+    /usr/bin/python3 tools/plot_flow_curves.py SWEEP_DIR [--alpha 0.25] [--out DIR]
+
+Writes PNG and SVG files into SWEEP_DIR/figures (or --out):
+  flow_curves        eta_r(sigma/sigma0) for every xi; right: xi = 0 and 1 with the all-large
+                     curve's stress divided by alpha^2 (the paper's collapse)       [Fig. 3a]
+  contact_fractions  f(sigma) for every xi, and f_11, f_12, f_22 per xi             [Figs. 4a, 7a]
+  jamming_fraction   phi_J^WC(sigma) from f (Eq. 2)                                 [Fig. 4b]
+  wc_predictions     data against WC and extended-WC predictions per xi             [Figs. 4d, 6, 7c]
+  kappa_delta        kappa_ij, f_ij^inf and Delta_ij against xi                     [Figs. 8, 9]
+Needs Debian's python3-matplotlib (scripts/setup.sh with THICKEN_WITH_PLOTS=1).
+"""
+import argparse
+import csv
+import json
+import math
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+TYPES = ("11", "12", "22")
+TYPE_COLOURS = {"11": "tab:red", "12": "tab:green", "22": "tab:blue"}
+
+
+def read_csv(path):
+    with open(path, newline="") as f:
+        rows = list(csv.DictReader(f))
+
+    def number(x):
+        try:
+            return float(x)
+        except (TypeError, ValueError):
+            return math.nan
+
+    return [{k: number(v) if k != "run" and k != "control" else v for k, v in r.items()} for r in rows]
+
+
+def by_xi(rows):
+    groups = {}
+    for r in rows:
+        groups.setdefault(r["xi"], []).append(r)
+    for g in groups.values():
+        g.sort(key=lambda r: r["sigma"])
+    return dict(sorted(groups.items()))
+
+
+def colour(xi, all_xi):
+    values = sorted(all_xi)
+    k = values.index(xi)
+    return plt.cm.viridis(k / max(1, len(values) - 1))
+
+
+def save(fig, out, name):
+    fig.tight_layout()
+    for ext in ("png", "svg"):
+        fig.savefig(os.path.join(out, f"{name}.{ext}"), dpi=150, bbox_inches="tight")
+    plt.close(fig)
+    print(f"wrote {os.path.join(out, name)}.png/.svg")
+
+
+def errorbars(ax, rows, key, **kw):
+    xs = [r["sigma"] for r in rows]
+    ys = [r[key] for r in rows]
+    es = [r.get(key + "_sem", math.nan) for r in rows]
+    es = [0.0 if math.isnan(e) else e for e in es]
+    ax.errorbar(xs, ys, yerr=es, marker="o", ms=4, capsize=2, **kw)
+
+
+def plot_flow_curves(groups, alpha, out):
+    fig, (a, b) = plt.subplots(1, 2, figsize=(10, 4))
+    for xi, rows in groups.items():
+        errorbars(a, rows, "eta_r", color=colour(xi, groups), label=f"xi = {xi:g}")
+    a.set(xscale="log", yscale="log", xlabel="sigma / sigma0", ylabel="eta_r",
+          title="Flow curves (Fig. 3a)")
+    a.legend(fontsize=8)
+    for xi, scale, name in ((1.0, 1.0, "xi = 1 (all small)"),
+                            (0.0, alpha ** 2, f"xi = 0, sigma / alpha^2 (alpha = {alpha:g})")):
+        if xi in groups:
+            rows = groups[xi]
+            b.errorbar([r["sigma"] / scale for r in rows], [r["eta_r"] for r in rows],
+                       yerr=[0.0 if math.isnan(r["eta_r_sem"]) else r["eta_r_sem"] for r in rows],
+                       marker="o", ms=4, capsize=2, label=name)
+    b.set(xscale="log", yscale="log", xlabel="sigma / (sigma0 of the particle size)",
+          ylabel="eta_r", title="One species: collapse by alpha^2")
+    b.legend(fontsize=8)
+    save(fig, out, "flow_curves")
+
+
+def plot_contact_fractions(groups, out):
+    n = len(groups)
+    fig, axes = plt.subplots(1, n + 1, figsize=(3.2 * (n + 1), 3.2), sharey=True)
+    for xi, rows in groups.items():
+        errorbars(axes[0], rows, "f", color=colour(xi, groups), label=f"xi = {xi:g}")
+    axes[0].set(xscale="log", xlabel="sigma / sigma0", ylabel="fraction of contacts",
+                title="f (Fig. 4a)")
+    axes[0].legend(fontsize=7)
+    for ax, (xi, rows) in zip(axes[1:], groups.items()):
+        for t in TYPES:
+            errorbars(ax, rows, "f_" + t, color=TYPE_COLOURS[t], label="f_" + t)
+        ax.set(xscale="log", xlabel="sigma / sigma0", title=f"f_ij, xi = {xi:g} (Fig. 7a)")
+        ax.legend(fontsize=7)
+    save(fig, out, "contact_fractions")
+
+
+def plot_predictions(pred_groups, out):
+    n = len(pred_groups)
+    fig, axes = plt.subplots(2, n, figsize=(3.4 * n, 6.4), squeeze=False)
+    for k, (xi, rows) in enumerate(pred_groups.items()):
+        s = [r["sigma"] for r in rows]
+        ax = axes[0][k]
+        ax.errorbar(s, [r["eta_r"] for r in rows],
+                    yerr=[0.0 if math.isnan(r["eta_r_sem"]) else r["eta_r_sem"] for r in rows],
+                    fmt="o", ms=4, capsize=2, color="k", label="simulation")
+        ax.plot(s, [r["eta_wc"] for r in rows], "--", color="tab:orange", label="WC (f)")
+        ax.plot(s, [r["eta_extended"] for r in rows], "-", color="tab:purple",
+                label="extended (f_poly)")
+        ax.set(xscale="log", yscale="log", xlabel="sigma / sigma0", ylabel="eta_r",
+               title=f"xi = {xi:g} (Figs. 4d, 6, 7c)")
+        ax.legend(fontsize=7)
+        ax = axes[1][k]
+        ax.plot(s, [r["phi_jamming_wc"] for r in rows], "o-", ms=3, label="phi_J from f")
+        ax.set(xscale="log", xlabel="sigma / sigma0", ylabel="phi_J^WC",
+               title="phi_J^WC(sigma) (Fig. 4b)")
+    save(fig, out, "wc_predictions")
+
+
+def plot_kappa_delta(analysis, out):
+    xs = [a["xi"] for a in analysis]
+    fig, axes = plt.subplots(1, 3, figsize=(11, 3.4))
+    for t in TYPES:
+        for ax, key in zip(axes, ("kappa", "f_infinity", "delta")):
+            ys = [a[key][t] if a[key][t] is not None else math.nan for a in analysis]
+            err_key = key + "_error"
+            es = [a[err_key][t] if err_key in a and a[err_key][t] is not None else 0.0
+                  for a in analysis]
+            ax.errorbar(xs, ys, yerr=es, marker="s", capsize=2, color=TYPE_COLOURS[t],
+                        label=t)
+    axes[0].set(xlabel="xi", ylabel="kappa_ij", title="Fitted weights (Fig. 8a)")
+    axes[1].set(xlabel="xi", ylabel="f_ij^inf", title="WC weights (Fig. 8b)")
+    axes[2].set(xlabel="xi", ylabel="Delta_ij = kappa_ij / f_ij^inf", yscale="log",
+                title="Per-contact weight (Fig. 9)")
+    axes[2].axhline(1.0, ls="--", color="grey")
+    for ax in axes:
+        ax.legend(fontsize=7)
+    save(fig, out, "kappa_delta")
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
+    p.add_argument("sweep_dir")
+    p.add_argument("--alpha", type=float, default=0.25, help="size ratio d_small / d_large")
+    p.add_argument("--out", help="figure directory (default SWEEP_DIR/figures)")
+    args = p.parse_args()
+    flow = os.path.join(args.sweep_dir, "flowcurve.csv")
+    if not os.path.exists(flow):
+        sys.exit(f"plot_flow_curves: no {flow} (run thicken sweep first)")
+    out = args.out or os.path.join(args.sweep_dir, "figures")
+    os.makedirs(out, exist_ok=True)
+    groups = by_xi(read_csv(flow))
+    plot_flow_curves(groups, args.alpha, out)
+    if any(not math.isnan(r.get("f", math.nan)) for g in groups.values() for r in g):
+        plot_contact_fractions(groups, out)
+    pred = os.path.join(args.sweep_dir, "predictions.csv")
+    if os.path.exists(pred):
+        plot_predictions(by_xi(read_csv(pred)), out)
+    ana = os.path.join(args.sweep_dir, "analysis.json")
+    if os.path.exists(ana):
+        with open(ana) as f:
+            plot_kappa_delta(json.load(f), out)
+
+
+if __name__ == "__main__":
+    main()
