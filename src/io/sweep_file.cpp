@@ -1,5 +1,6 @@
 #include "thicken/io/sweep_file.hpp"
 
+#include <algorithm>
 #include <fstream>
 #include <sstream>
 #include <utility>
@@ -103,6 +104,9 @@ void collect(const toml::table& t, const std::string& prefix, std::vector<Variab
   }
 }
 
+void add_product(SweepPlan& plan, const std::vector<Variable>& vars, const toml::table& base_table,
+                 const std::filesystem::path& path, const std::filesystem::path& base_path);
+
 }  // namespace
 
 SweepPlan read_sweep_file(const std::filesystem::path& path) {
@@ -148,11 +152,23 @@ SweepPlan read_sweep_file(const std::filesystem::path& path) {
                        "an integer in [1, 1024]");
     plan.jobs = static_cast<int>(*j);
   }
-  std::vector<Variable> vars;
-  if (const auto* vary = root["vary"].as_table()) collect(*vary, "", vars, path);
-  if (vars.empty())
+  // One product ([vary]) or the union of several ([[vary]] tables).
+  std::vector<std::vector<Variable>> groups;
+  if (const auto* vary = root["vary"].as_table()) {
+    collect(*vary, "", groups.emplace_back(), path);
+  } else if (const auto* list = root["vary"].as_array()) {
+    for (const auto& node : *list) {
+      const auto* table = node.as_table();
+      if (!table)
+        throw InputError(path.string() + ": vary", value_text(node),
+                         "tables [[vary]], each with lists of values");
+      collect(*table, "", groups.emplace_back(), path);
+    }
+  }
+  if (groups.empty() ||
+      std::any_of(groups.begin(), groups.end(), [](const auto& g) { return g.empty(); }))
     throw InputError(path.string() + ": vary", "(missing or empty)",
-                     "a table [vary] with at least one list of values");
+                     "a table [vary] (or tables [[vary]]) with at least one list of values");
 
   toml::table base_table = toml::parse(base_text, base_path.string());
   // A relative particle file is made absolute: run scenes live in another directory.
@@ -164,7 +180,20 @@ SweepPlan read_sweep_file(const std::filesystem::path& path) {
           std::filesystem::absolute(base_path.parent_path() / p).lexically_normal().string());
     }
   }
-  // The Cartesian product, the last variable fastest.
+  for (const auto& vars : groups) add_product(plan, vars, base_table, path, base_path);
+  for (std::size_t a = 0; a < plan.runs.size(); ++a)
+    for (std::size_t b = a + 1; b < plan.runs.size(); ++b)
+      if (plan.runs[a].name == plan.runs[b].name)
+        throw InputError(path.string() + ": vary", plan.runs[a].name,
+                         "each run once (two [[vary]] tables give the same run)");
+  return plan;
+}
+
+namespace {
+
+// The Cartesian product of one group's lists, the last variable fastest.
+void add_product(SweepPlan& plan, const std::vector<Variable>& vars, const toml::table& base_table,
+                 const std::filesystem::path& path, const std::filesystem::path& base_path) {
   std::vector<std::size_t> index(vars.size(), 0);
   while (true) {
     toml::table t = base_table;
@@ -196,7 +225,8 @@ SweepPlan read_sweep_file(const std::filesystem::path& path) {
     while (v > 0 && ++index[v - 1] == vars[v - 1].array->size()) index[--v] = 0;
     if (v == 0) break;
   }
-  return plan;
 }
+
+}  // namespace
 
 }  // namespace thicken

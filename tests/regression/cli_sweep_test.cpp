@@ -2,6 +2,7 @@
 // interruption, the Slurm script and --collect, refusals.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -109,6 +110,25 @@ TEST(CliSweep, EmitsASlurmArrayWhoseTasksRunWithPlainBash) {
   // A task number past the end is refused.
   EXPECT_NE(std::system(("SLURM_ARRAY_TASK_ID=3 bash " + script.string() + " 2>/dev/null").c_str()),
             0);
+}
+
+TEST(CliSweep, SeveralVaryTablesGiveTheUnionOfTheirProducts) {
+  const fs::path d = fresh_dir("union");
+  write(d / "base.toml", kBase);
+  write(d / "s.toml",
+        "base = \"base.toml\"\n[[vary]]\nxi = [1]\nshear_stress = [1, 2]\n"
+        "[[vary]]\nxi = [0]\nshear_stress = [0.0625]\n");
+  const auto r = run_cli("sweep " + (d / "s.toml").string() + " --emit slurm");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::string commands = read(d / "s" / "commands.txt");
+  for (const char* name : {"stress1_xi1.toml", "stress2_xi1.toml", "stress0.0625_xi0.toml"})
+    EXPECT_NE(commands.find(name), std::string::npos) << name;
+  EXPECT_EQ(std::count(commands.begin(), commands.end(), '\n'), 3);
+  // The same run twice is refused.
+  write(d / "s.toml", "base = \"base.toml\"\n[[vary]]\nxi = [1]\n[[vary]]\nxi = [1]\n");
+  const auto twice = run_cli("sweep " + (d / "s.toml").string());
+  EXPECT_EQ(twice.exit_code, 2);
+  EXPECT_NE(twice.output.find("each run once"), std::string::npos) << twice.output;
 }
 
 TEST(CliSweep, RefusesBadSweepFilesBeforeRunningAnything) {

@@ -10,7 +10,10 @@
 //   xi = [0, 0.2, 1]               # alias of particles.small_fraction
 //   "run.strain" = [1, 2]          # any scene key by its dotted name
 // Aliases: shear_stress, shear_rate (with the control mode), xi, phi (particles.volume_fraction),
-// seed (particles.seed). Every run's scene is validated before any run starts.
+// seed (particles.seed). Several [[vary]] tables instead of one [vary] give the union of their
+// products (e.g. other stresses for another composition). Keys are taken in alphabetical order
+// (TOML tables are unordered), the last fastest; a run's name joins label and value of each, e.g.
+// "stress10_xi0.2". Every run's scene is validated before any run starts.
 #include <filesystem>
 #include <string>
 #include <vector>
