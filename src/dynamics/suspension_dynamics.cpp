@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "thicken/core/error.hpp"
+#include "thicken/core/stopwatch.hpp"
 #include "thicken/core/units.hpp"
 #include "thicken/terms/make_terms.hpp"
 
@@ -113,6 +114,7 @@ bool SuspensionDynamics::needs_new_layout(std::span<const double> y) const {
 }
 
 std::vector<double> SuspensionDynamics::new_layout(std::span<const double> y) {
+  const ScopedTimer timer(time_.relayout);
   const std::vector<NeighbourPair> old_slots = slots_;
   const std::vector<FrictionState> old_state = slot_state_;
   const std::size_t old_offset = spring_offset();
@@ -156,6 +158,7 @@ SuspensionDynamics::SlotGeometry SuspensionDynamics::slot_geometry(std::span<con
 void SuspensionDynamics::add_friction_forces(std::span<const double> y) {
   friction_virial_.setZero();
   if (!friction_) return;
+  const ScopedTimer timer(time_.friction);
   const auto r = positions(y);
   const double gamma = strain(y);
   slot_geometry_.resize(slots_.size());
@@ -207,11 +210,17 @@ void SuspensionDynamics::component_scales(std::span<double> scale) const {
 void SuspensionDynamics::evaluate(std::span<const double> y, bool want_stress) {
   const auto r = positions(y);
   const double gamma = strain(y);
-  if (neighbours_.needs_rebuild(r, gamma)) neighbours_.build(r, particles_.radius, box_, gamma);
-  contributions_.reset(particles_.size(), pair_terms_.size());
-  const PairInputs in{r, particles_.radius, particles_.species, &box_, gamma};
-  accumulate_pair_forces(pair_terms_, neighbours_.pairs(), in,
-                         want_stress || is_stress_controlled(), contributions_);
+  {
+    const ScopedTimer timer(time_.neighbours);
+    if (neighbours_.needs_rebuild(r, gamma)) neighbours_.build(r, particles_.radius, box_, gamma);
+  }
+  {
+    const ScopedTimer timer(time_.pair_terms);
+    contributions_.reset(particles_.size(), pair_terms_.size());
+    const PairInputs in{r, particles_.radius, particles_.species, &box_, gamma};
+    accumulate_pair_forces(pair_terms_, neighbours_.pairs(), in,
+                           want_stress || is_stress_controlled(), contributions_);
+  }
   // A trial state beyond the slots' skin: CVODE retries with a smaller step.
   if (friction_ && slot_list_.needs_rebuild(r, gamma))
     throw RecoverableError("the spring-slot layout is out of date at strain " +
@@ -251,6 +260,7 @@ Mat3 SuspensionDynamics::stresslet_sum(std::size_t term, const Eigen::VectorXd& 
 
 void SuspensionDynamics::solve_hydrodynamic() {
   const auto n6 = 6 * static_cast<Eigen::Index>(particles_.size());
+  std::optional<ScopedTimer> timer(std::in_place, time_.assembly);
   resistance_.reset(drag_translational_, drag_rotational_);
   forcing_contact_.setZero(n6);
   forcing_strain_.setZero(n6);
@@ -263,7 +273,9 @@ void SuspensionDynamics::solve_hydrodynamic() {
     forcing_strain_.segment<6>(6 * h.i) += h.unit_strain.on_i;
     forcing_strain_.segment<6>(6 * h.j) += h.unit_strain.on_j;
   }
+  timer.emplace(time_.factorize);
   solver_->factorize(resistance_);
+  timer.emplace(time_.solve);
   if (!is_stress_controlled()) {
     forcing_contact_.noalias() += shear_rate_ * forcing_strain_;
     solver_->solve(forcing_contact_, velocity_, 0);
@@ -306,6 +318,7 @@ void SuspensionDynamics::rhs(double, std::span<const double> y, std::span<double
   }
   ydot[strain_index()] = shear_rate_;
   if (!friction_) return;
+  const ScopedTimer timer(time_.friction);
   const Vec3 vorticity(0.0, 0.5 * shear_rate_, 0.0);  // Omega_inf (M1)
   for (std::size_t k = 0; k < slots_.size(); ++k) {
     Vec3 rate = Vec3::Zero();
@@ -334,6 +347,7 @@ void SuspensionDynamics::rhs(double, std::span<const double> y, std::span<double
 }
 
 void SuspensionDynamics::roots(double, std::span<const double> y, std::span<double> g) {
+  const ScopedTimer timer(time_.events);
   const auto r = positions(y);
   const double gamma = strain(y);
   for (std::size_t k = 0; k < slots_.size(); ++k) {
@@ -366,6 +380,7 @@ void SuspensionDynamics::root_directions(std::span<int> direction) const {
 }
 
 EventJump SuspensionDynamics::on_roots(double, std::span<double> y, std::span<const int> which) {
+  const ScopedTimer timer(time_.events);
   EventJump jump = EventJump::none;
   auto worst = [&jump](EventJump j) {
     if (static_cast<int>(j) > static_cast<int>(jump)) jump = j;

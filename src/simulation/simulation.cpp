@@ -317,6 +317,19 @@ nlohmann::json run_simulation(const RunSetup& setup, const Configuration& initia
   if (const auto* ls = system.solver_statistics())
     summary["force_balance"] = force_balance_json(*ls, setup.force_balance);
   summary["neighbour_builds"] = system.neighbour_builds();
+  {
+    const auto& t = system.time_split();
+    const double wall = seconds_since(wall0);
+    summary["time_split"] = {{"neighbours", t.neighbours},
+                             {"pair_terms", t.pair_terms},
+                             {"friction", t.friction},
+                             {"assembly", t.assembly},
+                             {"factorize", t.factorize},
+                             {"solve", t.solve},
+                             {"events", t.events},
+                             {"relayout", t.relayout},
+                             {"integrator_and_outputs", wall - t.total()}};
+  }
   if (system.has_friction()) {
     const auto& ev = system.events();
     summary["events"] = {{"friction_on", ev.friction_on},

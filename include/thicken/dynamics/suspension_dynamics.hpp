@@ -67,6 +67,22 @@ class SuspensionDynamics final : public OdeSystem {
     long relayouts = 0;       // spring-slot layouts rebuilt (integrator re-created)
   };
   const EventCounts& events() const { return events_; }
+
+  // Wall seconds spent in each part of the right-hand sides, root functions and relayouts so far.
+  struct TimeSplit {
+    double neighbours = 0.0;  // neighbour-list checks and rebuilds
+    double pair_terms = 0.0;  // the pair driver: contact forces, lubrication coefficients
+    double friction = 0.0;    // tangential spring forces and spring rates
+    double assembly = 0.0;    // building R_FU and its forcing
+    double factorize = 0.0;   // factorisation (or preconditioner setup)
+    double solve = 0.0;       // linear solves and the stress-control rate
+    double events = 0.0;      // root functions and switches
+    double relayout = 0.0;    // spring-slot layouts
+    double total() const {
+      return neighbours + pair_terms + friction + assembly + factorize + solve + events + relayout;
+    }
+  };
+  const TimeSplit& time_split() const { return time_; }
   bool has_friction() const { return friction_.has_value(); }
   // True when the spring-slot layout must be rebuilt before the next step (half its skin used).
   bool needs_new_layout(std::span<const double> y) const override;
@@ -134,6 +150,7 @@ class SuspensionDynamics final : public OdeSystem {
   std::vector<NeighbourPair> slots_;  // the pairs owning spring slots, sorted
   std::vector<FrictionState> slot_state_;
   EventCounts events_;
+  TimeSplit time_;
   std::vector<SlotGeometry> slot_geometry_;  // scratch of one evaluation
   Mat3 friction_virial_ = Mat3::Zero();
 

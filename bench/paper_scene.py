@@ -1,0 +1,104 @@
+#!/usr/bin/python3
+"""Benchmark driver: the paper's scene (examples/guy2020/scene.toml) at chosen N, xi and stresses,
+each sheared by a short strain with `thicken run`; prints wall seconds and right-hand sides per
+unit strain and the time split of summary.json. A figure printer, not a test.
+
+    /usr/bin/python3 bench/paper_scene.py [--thicken build/thicken] [--n 500 2000]
+        [--xi 0.2 1] [--stress 1 10] [--strain 0.3] [--from CONFIG.xyz] [--repeat 1] [--keep DIR]
+
+--from starts every case from a stored (warmed-up) configuration instead of a generated one; its
+particles then fix N and xi. Several repeats give the median.
+"""
+import argparse
+import json
+import os
+import shutil
+import statistics
+import subprocess
+import sys
+import tempfile
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(HERE)
+SPLIT = ("neighbours", "pair_terms", "friction", "assembly", "factorize", "solve", "events",
+         "relayout", "integrator_and_outputs")
+
+
+def scene_text(n, xi, stress, strain, start):
+    with open(os.path.join(ROOT, "examples", "guy2020", "scene.toml")) as f:
+        lines = f.read().splitlines()
+    out, section = [], None
+    for line in lines:
+        s = line.strip()
+        if s.startswith("["):
+            section = s
+        key = s.split("=")[0].strip() if "=" in s else None
+        if section == "[particles]" and start and key is not None:
+            continue  # the generator keys give way to the file
+        if section == "[particles]" and key == "count":
+            line = f"count = {n}"
+        elif section == "[particles]" and key == "small_fraction":
+            line = f"small_fraction = {xi}"
+        elif section == "[control]" and key == "shear_stress":
+            line = f"shear_stress = {stress}"
+        elif section == "[run]" and key == "strain":
+            line = f"strain = {strain}"
+        elif section == "[run]" and key == "average_from":
+            line = "average_from = 0.0"
+        elif section == "[run]" and key == "average_to":
+            line = f"average_to = {strain}"
+        out.append(line)
+        if s == "[particles]" and start:
+            out.append(f'file = "{os.path.abspath(start)}"')
+    return "\n".join(out) + "\n"
+
+
+def run_case(thicken, text, workdir):
+    scene = os.path.join(workdir, "scene.toml")
+    with open(scene, "w") as f:
+        f.write(text)
+    out = os.path.join(workdir, "out")
+    subprocess.run([thicken, "run", scene, "--out", out, "--force", "--quiet"], check=True,
+                   stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    with open(os.path.join(out, "summary.json")) as f:
+        return json.load(f)
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
+    p.add_argument("--thicken", default=os.path.join(ROOT, "build", "thicken"))
+    p.add_argument("--n", type=int, nargs="+", default=[500])
+    p.add_argument("--xi", type=float, nargs="+", default=[0.2])
+    p.add_argument("--stress", type=float, nargs="+", default=[1.0, 10.0])
+    p.add_argument("--strain", type=float, default=0.3)
+    p.add_argument("--from", dest="start", help="starting configuration (extended XYZ)")
+    p.add_argument("--repeat", type=int, default=1)
+    p.add_argument("--keep", help="keep the runs in this directory")
+    a = p.parse_args()
+    if not os.path.exists(a.thicken):
+        sys.exit(f"paper_scene: no {a.thicken} (build first: scripts/build.sh)")
+    print("N     xi    sigma  s/strain  rhs/strain  steps/strain  eta_r   f      split (% of wall)")
+    for n in a.n:
+        for xi in a.xi:
+            for stress in a.stress:
+                walls, last = [], None
+                for r in range(a.repeat):
+                    work = tempfile.mkdtemp(prefix="thicken_bench_", dir=a.keep)
+                    last = run_case(a.thicken, scene_text(n, xi, stress, a.strain, a.start), work)
+                    walls.append(last["wall_seconds"])
+                    if not a.keep:
+                        shutil.rmtree(work)
+                strain = a.strain
+                wall = statistics.median(walls)
+                split = last.get("time_split", {})
+                parts = " ".join(f"{k[:6]} {100 * split[k] / last['wall_seconds']:.0f}"
+                                 for k in SPLIT if k in split)
+                f = last.get("f", {}).get("mean")
+                print(f"{n:<5d} {xi:<5g} {stress:<6g} {wall / strain:8.1f}  "
+                      f"{last['solver']['rhs_evals'] / strain:10.0f}  "
+                      f"{last['solver']['steps'] / strain:12.0f}  {last['eta_r']['mean']:6.2f}  "
+                      f"{f if f is not None else float('nan'):5.3f}  {parts}", flush=True)
+
+
+if __name__ == "__main__":
+    main()
