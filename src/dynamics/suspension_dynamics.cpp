@@ -1,6 +1,9 @@
 #include "thicken/dynamics/suspension_dynamics.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
+#include <optional>
 
 #include "thicken/core/error.hpp"
 #include "thicken/core/stopwatch.hpp"
@@ -205,6 +208,17 @@ void SuspensionDynamics::component_scales(std::span<double> scale) const {
                                 friction_->tangential_stiffness();
     for (std::size_t k = spring_offset(); k < dimension(); ++k) scale[k] = spring_scale;
   }
+}
+
+double SuspensionDynamics::largest_step(std::span<const double>, std::span<const double>,
+                                        double displacement) const {
+  // velocity_ holds the non-affine velocities of the right-hand side just evaluated.
+  double fastest = std::abs(shear_rate_);
+  for (std::size_t i = 0; i < particles_.size(); ++i) {
+    fastest = std::max(fastest, velocity_.segment<3>(6 * i).norm());
+    fastest = std::max(fastest, particles_.radius[i] * velocity_.segment<3>(6 * i + 3).norm());
+  }
+  return fastest > 0.0 ? displacement / fastest : std::numeric_limits<double>::infinity();
 }
 
 void SuspensionDynamics::evaluate(std::span<const double> y, bool want_stress) {

@@ -226,14 +226,6 @@ void CvodeIntegrator::handle_roots() {
   update_root_directions();
 }
 
-void CvodeIntegrator::advance_to(double t_stop) {
-  while (t_ < t_stop) {
-    const StepResult r = step(t_stop);
-    handle_roots();
-    if (r == StepResult::reached) break;
-  }
-}
-
 void CvodeIntegrator::interpolate(double t, std::span<double> y) const {
   N_Vector out = check_ptr(N_VMake_Serial(static_cast<sunindextype>(y.size()), y.data(), h_->ctx),
                            "N_VMake_Serial");

@@ -368,9 +368,11 @@ constexpr std::array<std::pair<std::string_view, LinearSolverKind>, 3> linear_so
     {"cg", LinearSolverKind::cg},
 }};
 
-constexpr std::array<std::pair<std::string_view, IntegrationMethod>, 2> method_names = {{
+constexpr std::array<std::pair<std::string_view, IntegrationMethod>, 4> method_names = {{
     {"bdf", IntegrationMethod::bdf},
     {"adams", IntegrationMethod::adams},
+    {"euler", IntegrationMethod::euler},
+    {"midpoint", IntegrationMethod::midpoint},
 }};
 
 constexpr std::array<std::pair<std::string_view, RestartPolicy>, 3> restart_names = {{
@@ -409,6 +411,7 @@ std::string_view method_name(IntegrationMethod method) {
 
 // CVODE's largest order per method.
 int max_order_of(IntegrationMethod method) {
+  if (is_fixed_step(method)) return 0;  // fixed order: the key is meaningless
   return method == IntegrationMethod::bdf ? 5 : 12;
 }
 
@@ -517,8 +520,8 @@ NeighbourSettings parse_neighbours(const TableReader& top) {
 }
 
 IntegratorSettings parse_integrator(const TableReader& top) {
-  const auto t = top.table(
-      "integrator", {"method", "rtol", "atol", "max_steps", "max_order", "max_step", "restart"});
+  const auto t = top.table("integrator", {"method", "rtol", "atol", "max_steps", "max_order",
+                                          "max_step", "restart", "disp_max"});
   IntegratorSettings s;
   if (!t) return s;
   s.method = get_choice(*t, "method", method_names, s.method);
@@ -528,11 +531,13 @@ IntegratorSettings parse_integrator(const TableReader& top) {
   s.max_steps = t->get<long>("max_steps", integer(at_least(1)), s.max_steps);
   const int highest = max_order_of(s.method);
   Rule<std::int64_t> order = integer(closed(0, highest));
-  order.allowed = "an integer in [0, " + std::to_string(highest) + "] for " + method +
-                  " (0: the method's maximum)";
+  order.allowed = highest == 0 ? "0 (" + method + " is of fixed order)"
+                               : "an integer in [0, " + std::to_string(highest) + "] for " +
+                                     method + " (0: the method's maximum)";
   s.max_order = t->get<int>("max_order", order, s.max_order);
   s.max_step = t->get<double>("max_step", number(at_least(0.0)), s.max_step);
   s.restart = get_choice(*t, "restart", restart_names, s.restart);
+  s.disp_max = t->get<double>("disp_max", number(open(0.0, 1.0)), s.disp_max);
   return s;
 }
 
@@ -682,7 +687,8 @@ nlohmann::json to_json(const RunSetup& setup) {
         {"max_steps", integrator.max_steps},
         {"max_order", integrator.max_order},
         {"max_step", integrator.max_step},
-        {"restart", std::string(name_of(restart_names, integrator.restart))}}},
+        {"restart", std::string(name_of(restart_names, integrator.restart))},
+        {"disp_max", integrator.disp_max}}},
       {"force_balance",
        {{"solver", std::string(linear_solver_name(setup.force_balance.solver))},
         {"cg_tolerance", setup.force_balance.cg_tolerance},

@@ -9,7 +9,7 @@
 #include "thicken/core/error.hpp"
 #include "thicken/core/version.hpp"
 #include "thicken/dynamics/suspension_dynamics.hpp"
-#include "thicken/integrate/cvode_integrator.hpp"
+#include "thicken/integrate/integrator.hpp"
 #include "thicken/io/configuration_file.hpp"
 #include "thicken/io/contact_file.hpp"
 #include "thicken/io/csv_writer.hpp"
@@ -151,7 +151,7 @@ namespace {
 
 // The time in [t_lo, t_hi] (the last step) at which the interpolated strain equals target:
 // false position with the Illinois modification on CVODE's interpolant (no right-hand sides).
-double time_at_strain(const CvodeIntegrator& integrator, std::size_t strain_index, double target,
+double time_at_strain(const Integrator& integrator, std::size_t strain_index, double target,
                       double t_lo, double s_lo, double t_hi, double s_hi,
                       std::vector<double>& buffer) {
   if (s_hi == target) return t_hi;
@@ -186,7 +186,8 @@ nlohmann::json run_simulation(const RunSetup& setup, const Configuration& initia
   SuspensionDynamics system(initial, setup.scene, setup.neighbours, setup.force_balance);
   const std::size_t strain_index = system.strain_index();
   std::vector<double> y = system.initial_state();
-  CvodeIntegrator integrator(system, setup.integrator, initial.time, y);
+  const auto integrator_owner = make_integrator(system, setup.integrator, initial.time, y);
+  Integrator& integrator = *integrator_owner;
 
   const double strain0 = initial.strain;
   const double interval = setup.output.interval;
@@ -269,7 +270,7 @@ nlohmann::json run_simulation(const RunSetup& setup, const Configuration& initia
     }
     // Events (and, in the next step, a new spring-slot layout) come after the outputs, which
     // interpolate on the last step.
-    if (result == CvodeIntegrator::StepResult::root) integrator.handle_roots();
+    if (result == Integrator::StepResult::root) integrator.handle_roots();
     t_prev = t_now;
     s_prev = s_now;
     if (options.progress && seconds_since(last_progress) >= options.progress_interval) {
@@ -313,7 +314,7 @@ nlohmann::json run_simulation(const RunSetup& setup, const Configuration& initia
   summary["steady_state"] = steady;
   const auto stats = integrator.statistics();
   summary["solver"] = solver_json(stats);
-  summary["solver"]["method"] = setup.integrator.method == IntegrationMethod::bdf ? "bdf" : "adams";
+  summary["solver"]["method"] = integration_method_name(setup.integrator.method);
   if (const auto* ls = system.solver_statistics())
     summary["force_balance"] = force_balance_json(*ls, setup.force_balance);
   summary["neighbour_builds"] = system.neighbour_builds();

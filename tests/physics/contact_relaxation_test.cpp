@@ -7,7 +7,7 @@
 #include <cmath>
 
 #include "thicken/dynamics/suspension_dynamics.hpp"
-#include "thicken/integrate/cvode_integrator.hpp"
+#include "thicken/integrate/integrator.hpp"
 
 namespace thicken {
 namespace {
@@ -17,7 +17,8 @@ struct PairRun {
   long rhs_evals = 0;
 };
 
-PairRun relax_pair(IntegrationMethod method, double rtol, double ai, double aj, double kn) {
+PairRun relax_pair(IntegrationMethod method, double rtol, double ai, double aj, double kn,
+                   double disp_max = 1e-3) {
   const double L = 40.0, delta0 = 0.02;
   Configuration c{Particles{}, LeesEdwardsBox(L), 0.0, 0.0};
   c.particles.add(Vec3(10.0, 5.0, 0.5 * L), ai, Species::small);
@@ -30,7 +31,9 @@ PairRun relax_pair(IntegrationMethod method, double rtol, double ai, double aj, 
   settings.method = method;
   settings.rtol = rtol;
   settings.atol = 1e-14;
-  CvodeIntegrator integrator(system, settings, 0.0, system.initial_state());
+  settings.disp_max = disp_max;
+  const auto integrator_owner = make_integrator(system, settings, 0.0, system.initial_state());
+  Integrator& integrator = *integrator_owner;
   const double rate = kn * (1.0 / ai + 1.0 / aj);
   PairRun run;
   for (double tau : {0.1, 0.5, 1.0, 2.0, 4.0, 8.0}) {
@@ -63,6 +66,19 @@ TEST(ContactRelaxation, UnequalSpheresRelaxAtTheReducedDragRate) {
 TEST(ContactRelaxation, AdamsAlsoConverges) {
   const PairRun r = relax_pair(IntegrationMethod::adams, 1e-9, 1.0, 4.0, 1e2);
   EXPECT_LT(r.max_error, 1e-7);
+}
+
+TEST(ContactRelaxation, TheFixedStepBaselineConvergesAtItsOrder) {
+  // dt = disp_max / (largest speed): halving disp_max halves Euler's error, quarters midpoint's.
+  // Slow relaxation (k_n = 10) keeps the step below the explicit stability limit.
+  for (auto [method, order] :
+       {std::pair{IntegrationMethod::euler, 1.0}, std::pair{IntegrationMethod::midpoint, 2.0}}) {
+    const PairRun coarse = relax_pair(method, 0.0, 1.0, 4.0, 10.0, 1e-4);
+    const PairRun fine = relax_pair(method, 0.0, 1.0, 4.0, 10.0, 5e-5);
+    EXPECT_NEAR(std::log2(coarse.max_error / fine.max_error), order, 0.25)
+        << integration_method_name(method);
+    EXPECT_LT(fine.max_error, 1e-3 * 0.02);  // small against the initial overlap
+  }
 }
 
 TEST(ContactRelaxation, TighterToleranceGivesSmallerError) {

@@ -53,6 +53,10 @@ class SuspensionDynamics final : public OdeSystem {
   std::size_t dimension() const override { return spring_offset() + 3 * slots_.size(); }
   void rhs(double t, std::span<const double> y, std::span<double> ydot) override;
   void component_scales(std::span<double> scale) const override;
+  // The fixed-step baseline's rule (LF-DEM's): dt = displacement / (the largest non-affine speed,
+  // translational or a_i |Omega_i - Omega_inf|), and dt <= displacement / gamma_dot; lengths in a.
+  double largest_step(std::span<const double> y, std::span<const double> ydot,
+                      double displacement) const override;
   std::size_t root_count() const override { return 2 * slots_.size(); }
   void roots(double t, std::span<const double> y, std::span<double> g) override;
   void root_directions(std::span<int> direction) const override;

@@ -3,9 +3,27 @@
 
 namespace thicken {
 
-// Linear multistep family: BDF (stiff; Newton iteration with matrix-free GMRES) or Adams-Moulton
-// (non-stiff; fixed-point iteration, no linear solve).
-enum class IntegrationMethod { bdf, adams };
+// CVODE's linear multistep families: BDF (stiff; Newton iteration with matrix-free GMRES) or
+// Adams-Moulton (non-stiff; fixed-point iteration, no linear solve); or the fixed-step baseline:
+// explicit Euler or the midpoint predictor-corrector (integrate/fixed_step_integrator.hpp).
+enum class IntegrationMethod { bdf, adams, euler, midpoint };
+
+inline bool is_fixed_step(IntegrationMethod m) {
+  return m == IntegrationMethod::euler || m == IntegrationMethod::midpoint;
+}
+inline const char* integration_method_name(IntegrationMethod m) {
+  switch (m) {
+    case IntegrationMethod::bdf:
+      return "bdf";
+    case IntegrationMethod::adams:
+      return "adams";
+    case IntegrationMethod::euler:
+      return "euler";
+    case IntegrationMethod::midpoint:
+      return "midpoint";
+  }
+  return "unknown";
+}
 
 // When CVODE restarts (drops its history) at an event: at every one; where f or y jumps; or only
 // where y jumps (a jump in f alone left to the error control). A jump in y always restarts.
@@ -22,6 +40,9 @@ struct IntegratorSettings {
   int max_order = 0;        // 0: the method's maximum (5 for BDF, 12 for Adams); else 1..5 / 1..12
   double max_step = 0.0;    // largest step in t*, 0 = unlimited
   RestartPolicy restart = RestartPolicy::on_state_jumps;  // measured fastest (docs/performance.md)
+  // Fixed-step methods only: the largest displacement per step, in particle radii (LF-DEM's
+  // disp_max), > 0.
+  double disp_max = 1e-3;
 };
 
 }  // namespace thicken

@@ -25,6 +25,12 @@ class OdeSystem {
   // (IntegratorSettings::rtol). Default: 0 for all, meaning "use |y_i|" (CVODE's usual test).
   virtual void component_scales(std::span<double> scale) const;
 
+  // The largest time step of a fixed-step method that moves no part of the system by more than
+  // `displacement` (in natural scales), given ydot = f(t, y) just evaluated by rhs(t, y, ydot).
+  // Default: displacement * scale_i / |ydot_i| over all components (|y_i| where scale_i = 0).
+  virtual double largest_step(std::span<const double> y, std::span<const double> ydot,
+                              double displacement) const;
+
   // Event functions: CVODE locates the zeros of g_k(t, y) between steps.
   virtual std::size_t root_count() const { return 0; }
   virtual void roots(double /*t*/, std::span<const double> /*y*/, std::span<double> /*g*/) {}
