@@ -292,8 +292,8 @@ TEST(SceneFile, RefusesOutOfRangeValues) {
       refused(modified("mode = \"rate\"\nshear_rate = 0.5", "mode = \"stress\"\nshear_stress = -1"),
               "control.shear_stress", "-1"));
   EXPECT_TRUE(refused(modified("skin = 0.5", "skin = 0"), "neighbours.skin", "0"));
-  EXPECT_TRUE(refused(modified("method = \"adams\"", "method = \"rk4\""), "integrator.method",
-                      "\"rk4\""));
+  EXPECT_TRUE(
+      refused(modified("method = \"adams\"", "method = \"rk4\""), "integrator.method", "\"rk4\""));
   EXPECT_TRUE(refused(modified("rtol = 1e-5", "rtol = 0"), "integrator.rtol", "0"));
   EXPECT_TRUE(refused(modified("atol = 1e-9", "atol = -1e-9"), "integrator.atol", "-1e-9"));
   EXPECT_TRUE(refused(modified("max_steps = 1000", "max_steps = 0"), "integrator.max_steps", "0"));
