@@ -134,8 +134,7 @@ SweepPlan read_sweep_file(const std::filesystem::path& path) {
                      "the path of the base scene file (a string, relative to the sweep file)");
   const std::filesystem::path base_path = here / *base;
   const std::string base_text = read_text(base_path, "base scene");
-  const RunSetup base_setup = read_scene_file(base_path);  // the base itself must be valid
-  (void)base_setup;
+  read_scene_file(base_path);  // the base itself must be valid (its errors name its own file)
   if (root.contains("directory")) {
     const auto d = root["directory"].value<std::string>();
     if (!d || d->empty())
