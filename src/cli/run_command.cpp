@@ -1,11 +1,18 @@
 #include "run_command.hpp"
 
+#include <signal.h>
 #include <unistd.h>
+
 #include <cmath>
+#include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 
+#include "thicken/core/error.hpp"
+#include "thicken/io/checkpoint_file.hpp"
 #include "thicken/io/output_directory.hpp"
 #include "thicken/io/scene_file.hpp"
 #include "thicken/simulation/simulation.hpp"
@@ -34,35 +41,36 @@ class ProgressPrinter {
   double last_line_ = -1e300;
 };
 
-}  // namespace
+// SIGINT / SIGTERM ask the run to stop after its current step, with a checkpoint; a second one
+// kills at once (the handler is reset by the first).
+volatile std::sig_atomic_t stop_signal = 0;
 
-CLI::App* add_run_command(CLI::App& app, RunArguments& args) {
-  CLI::App* run = app.add_subcommand("run", "Shear a scene and write its results");
-  run->add_option("scene", args.scene, "Scene file (TOML); the embedded default scene if omitted");
-  run->add_option("--out,-o", args.out, "Output directory (must be new or empty)")
-      ->capture_default_str();
-  run->add_flag("--force", args.force, "Overwrite the results in an existing output directory");
-  run->add_flag("--quiet,-q", args.quiet, "No progress line");
-  return run;
+extern "C" void request_stop(int signal_number) {
+  stop_signal = signal_number;
 }
 
-int run_command(const RunArguments& args) {
-  // Validate everything before touching the output directory.
-  const RunSetup setup = args.scene.empty() ? parse_scene(default_scene_text(), "<default scene>")
-                                            : read_scene_file(args.scene);
-  prepare_output_directory(args.out, args.force);
+void install_stop_handlers() {
+  struct sigaction action {};
+  action.sa_handler = request_stop;
+  sigemptyset(&action.sa_mask);
+  action.sa_flags = SA_RESETHAND;
+  sigaction(SIGINT, &action, nullptr);
+  sigaction(SIGTERM, &action, nullptr);
+}
 
-  nlohmann::json initial_report;
-  const Configuration initial = make_initial_configuration(setup, &initial_report);
-  std::cerr << "thicken: " << initial.particles.size() << " particles, box edge "
-            << initial.box.edge() << ", shearing by " << setup.strain << '\n';
+// The test hook of the failure tests: THICKEN_FAULT=nan_rhs@<strain>.
+double nan_fault_strain() {
+  const char* fault = std::getenv("THICKEN_FAULT");
+  if (!fault) return std::numeric_limits<double>::infinity();
+  const std::string f = fault;
+  const std::string prefix = "nan_rhs@";
+  if (f.rfind(prefix, 0) != 0)
+    throw InputError("THICKEN_FAULT", "\"" + f + "\"", "nan_rhs@<strain> (a test hook)");
+  return std::stod(f.substr(prefix.size()));
+}
 
-  RunOptions options;
-  options.output_directory = args.out;
-  if (!args.quiet) options.progress = ProgressPrinter{};
-  const auto summary = run_simulation(setup, initial, options, initial_report);
-
-  const auto dir = std::filesystem::absolute(args.out).lexically_normal();
+void print_summary(const nlohmann::json& summary, const std::filesystem::path& out) {
+  const auto dir = std::filesystem::absolute(out).lexically_normal();
   std::cout << "results in " << dir.string() << ": timeseries.csv, summary.json, final.xyz\n";
   if (summary.contains("eta_r") && summary["eta_r"]["mean"].is_number())
     std::cout << "eta_r = " << summary["eta_r"]["mean"].get<double>() << " (steady-state mean), "
@@ -80,6 +88,114 @@ int run_command(const RunArguments& args) {
       std::cerr << " (too few samples in the window to tell)";
     std::cerr << "; lengthen [run] strain or move average_from later\n";
   }
+}
+
+bool summary_says_complete(const std::filesystem::path& dir) {
+  std::ifstream in(dir / "summary.json");
+  const auto j = nlohmann::json::parse(in, nullptr, false);
+  return !j.is_discarded() && j.is_object() && j.value("status", "") == "complete";
+}
+
+// The checkpoint of a run directory, or nothing (with the reason) when it has none usable.
+std::optional<Checkpoint> usable_checkpoint(const std::filesystem::path& dir, std::string& why) {
+  const auto path = dir / "checkpoint.bin";
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) {
+    why = "it has no checkpoint.bin";
+    return std::nullopt;
+  }
+  try {
+    return read_checkpoint_file(path);
+  } catch (const InputError& e) {
+    why = e.what();
+    return std::nullopt;
+  }
+}
+
+}  // namespace
+
+CLI::App* add_run_command(CLI::App& app, RunArguments& args) {
+  CLI::App* run = app.add_subcommand("run", "Shear a scene and write its results");
+  run->add_option("scene", args.scene, "Scene file (TOML); the embedded default scene if omitted");
+  run->add_option("--out,-o", args.out, "Output directory (must be new or empty)")
+      ->capture_default_str();
+  run->add_flag("--force", args.force, "Overwrite the results in an existing output directory");
+  auto* resume = run->add_option("--resume", args.resume,
+                                 "Continue the run in this directory from its last checkpoint "
+                                 "(its scene is in the checkpoint; give no scene file)");
+  run->add_flag("--resume-or-start", args.resume_or_start,
+                "Continue --out from its checkpoint if it holds one of this scene, else start "
+                "afresh there (overwriting): what a sweep runs");
+  resume->excludes("--force")->excludes("--resume-or-start")->excludes("scene");
+  run->add_flag("--quiet,-q", args.quiet, "No progress line");
+  return run;
+}
+
+int run_command(const RunArguments& args) {
+  RunOptions options;
+  if (!args.quiet) options.progress = ProgressPrinter{};
+  options.inject_nan_from_strain = nan_fault_strain();
+  options.stop_requested = [] { return stop_signal != 0; };
+
+  // Validate everything before touching the output directory.
+  std::optional<RunSetup> setup;
+  std::optional<Checkpoint> checkpoint;
+  std::filesystem::path out = args.out;
+  if (!args.resume.empty()) {
+    out = args.resume;
+    std::error_code ec;
+    if (!std::filesystem::is_directory(out, ec))
+      throw InputError("--resume", "\"" + out.string() + "\"",
+                       "a run directory (no such directory)");
+    checkpoint = read_checkpoint_file(out / "checkpoint.bin");
+    setup = parse_scene(checkpoint->scene_text, checkpoint->scene_origin,
+                        checkpoint->scene_base_directory);
+  } else {
+    setup = args.scene.empty() ? parse_scene(default_scene_text(), "<default scene>")
+                               : read_scene_file(args.scene);
+    if (args.resume_or_start) {
+      std::string why;
+      checkpoint = usable_checkpoint(out, why);
+      if (checkpoint && checkpoint->scene_text != setup->source_text) {
+        why = "its checkpoint is of another scene";
+        checkpoint.reset();
+      }
+      if (checkpoint && checkpoint->complete && !summary_says_complete(out)) {
+        why = "its summary.json is missing or damaged";
+        checkpoint.reset();
+      }
+      if (!checkpoint && std::filesystem::exists(out))
+        std::cerr << "thicken: starting " << out.string() << " afresh: " << why << '\n';
+    }
+  }
+  options.output_directory = out;
+  if (checkpoint && checkpoint->complete) {
+    std::cerr << "thicken: the run in " << out.string() << " is complete; nothing to do\n";
+    return 0;
+  }
+
+  install_stop_handlers();
+  nlohmann::json summary;
+  if (checkpoint) {
+    std::cerr << "thicken: resuming " << out.string() << " at strain "
+              << checkpoint->configuration.strain - checkpoint->run_start_strain << " of "
+              << setup->strain << '\n';
+    summary = resume_simulation(*setup, *checkpoint, options);
+  } else {
+    prepare_output_directory(out, args.force || args.resume_or_start);
+    nlohmann::json initial_report;
+    const Configuration initial = make_initial_configuration(*setup, &initial_report);
+    std::cerr << "thicken: " << initial.particles.size() << " particles, box edge "
+              << initial.box.edge() << ", shearing by " << setup->strain << '\n';
+    summary = run_simulation(*setup, initial, options, initial_report);
+  }
+  if (summary["status"] == "stopped") {
+    std::cerr << "\nthicken: stopped by signal " << stop_signal << " at strain "
+              << summary["final_strain"].get<double>() << "; resume with: thicken run --resume "
+              << out.string() << '\n';
+    return 128 + static_cast<int>(stop_signal);
+  }
+  print_summary(summary, out);
   return 0;
 }
 

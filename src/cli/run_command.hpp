@@ -1,5 +1,6 @@
 #pragma once
-// `thicken run [SCENE.toml] [--out DIR] [--force]`.
+// `thicken run [SCENE.toml] [--out DIR] [--force]`, `thicken run --resume DIR`,
+// `thicken run SCENE.toml --out DIR --resume-or-start` (what a sweep runs).
 #include <CLI/CLI.hpp>
 
 #include <string>
@@ -9,6 +10,8 @@ namespace thicken::cli {
 struct RunArguments {
   std::string scene;  // empty: the embedded default scene
   std::string out = "thicken-run";
+  std::string resume;  // a run directory to continue from its checkpoint
+  bool resume_or_start = false;
   bool force = false;
   bool quiet = false;
 };

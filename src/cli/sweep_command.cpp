@@ -32,14 +32,14 @@ pid_t start_run(const SweepPlan& plan, const SweepRun& run, const std::filesyste
   posix_spawn_file_actions_init(&actions);
   const std::string log = plan.log_path(run).string();
   posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log.c_str(),
-                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
+                                   O_WRONLY | O_CREAT | O_APPEND, 0644);
   posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
   std::vector<std::string> args = {exe.string(),
                                    "run",
                                    plan.scene_path(run).string(),
                                    "--out",
                                    plan.run_directory(run).string(),
-                                   "--force",
+                                   "--resume-or-start",
                                    "--quiet"};
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());

@@ -122,6 +122,8 @@ class ConjugateGradient final : public ResistanceSolver {
     stats_.factorize_seconds += seconds_since(t0);
   }
 
+  void forget_history() override { last_.clear(); }
+
   void solve(const Eigen::VectorXd& b, Eigen::VectorXd& x, int slot) override {
     const auto t0 = Clock::now();
     const auto n = b.size();

@@ -323,7 +323,38 @@ void SuspensionDynamics::solve_hydrodynamic() {
   velocity_ = shear_rate_ * velocity_strain_ + velocity_contact_;
 }
 
+namespace {
+
+// Names component k of the state [centres (3N) | strain | springs (3 per slot)] for messages.
+std::string component_name(std::size_t k, std::size_t particles) {
+  const char* axis[] = {"x", "y", "z"};
+  if (k < 3 * particles) return std::string(axis[k % 3]) + " of particle " + std::to_string(k / 3);
+  if (k == 3 * particles) return "the strain";
+  const std::size_t c = k - 3 * particles - 1;
+  return "component " + std::string(axis[c % 3]) + " of tangential spring slot " +
+         std::to_string(c / 3);
+}
+
+// A NaN or Inf anywhere is a fault, not a step too large: CVODE cannot recover from it, and
+// every later number would be meaningless.
+void require_finite(std::span<const double> v, std::size_t particles, const char* what,
+                    double strain) {
+  for (std::size_t k = 0; k < v.size(); ++k)
+    if (!std::isfinite(v[k]))
+      throw NumericalError(std::string(what) + " is not finite (" + std::to_string(v[k]) + ") in " +
+                           component_name(k, particles) + " near strain " + std::to_string(strain));
+}
+
+}  // namespace
+
 void SuspensionDynamics::rhs(double, std::span<const double> y, std::span<double> ydot) {
+  require_finite(y, particles_.size(), "the state", y[strain_index()]);
+  write_rates(y, ydot);
+  if (strain(y) >= nan_from_strain_) ydot[0] = std::numeric_limits<double>::quiet_NaN();
+  require_finite(ydot, particles_.size(), "the right-hand side (a velocity or rate)", strain(y));
+}
+
+void SuspensionDynamics::write_rates(std::span<const double> y, std::span<double> ydot) {
   evaluate(y, false);
   const auto r = positions(y);
   for (std::size_t i = 0; i < particles_.size(); ++i) {
@@ -513,6 +544,65 @@ Configuration SuspensionDynamics::configuration(double t, std::span<const double
   for (std::size_t i = 0; i < particles_.size(); ++i)
     c.particles.position[i] = box_.wrap(r[i], c.strain);
   return c;
+}
+
+DynamicsSnapshot SuspensionDynamics::snapshot(std::span<const double> y) const {
+  DynamicsSnapshot out;
+  out.coordinates.assign(y.begin(), y.begin() + static_cast<std::ptrdiff_t>(spring_offset()));
+  for (std::size_t k = 0; k < slots_.size(); ++k) {
+    if (slot_state_[k] == FrictionState::frictionless) continue;
+    out.frictional_pairs.push_back(slots_[k]);
+    out.frictional_states.push_back(slot_state_[k]);
+    const Vec3 xi = spring(y, k);
+    out.springs.insert(out.springs.end(), {xi.x(), xi.y(), xi.z()});
+  }
+  out.events = events_;
+  out.time_split = time_;
+  out.neighbour_builds = static_cast<long>(neighbour_builds());
+  return out;
+}
+
+std::vector<double> SuspensionDynamics::restore(const DynamicsSnapshot& snapshot) {
+  const std::size_t head = spring_offset();
+  const std::size_t frictional = snapshot.frictional_pairs.size();
+  if (snapshot.coordinates.size() != head || snapshot.frictional_states.size() != frictional ||
+      snapshot.springs.size() != 3 * frictional)
+    throw InputError("checkpoint: dynamics",
+                     std::to_string(snapshot.coordinates.size()) + " coordinates, " +
+                         std::to_string(frictional) + " frictional contacts",
+                     std::to_string(head) + " coordinates (3 N + 1) and 3 springs per contact");
+  if (!friction_ && frictional > 0)
+    throw InputError("checkpoint: frictional contacts", std::to_string(frictional),
+                     "none: this scene has no friction");
+  std::vector<double> y(snapshot.coordinates);
+  require_finite(y, particles_.size(), "the checkpoint's state", y.back());
+  const auto r = positions(y);
+  neighbours_.build(r, particles_.radius, box_, strain(y));
+  // The count goes on from the snapshot's, with this rebuild counted once wherever it happens.
+  neighbour_builds_before_ =
+      snapshot.neighbour_builds + 1 - static_cast<long>(neighbours_.build_count());
+  if (solver_) solver_->forget_history();
+  events_ = snapshot.events;
+  time_ = snapshot.time_split;
+  if (!friction_) return y;
+  build_slots(r, strain(y));
+  slot_state_.assign(slots_.size(), FrictionState::frictionless);
+  y.resize(dimension(), 0.0);
+  for (std::size_t c = 0; c < frictional; ++c) {
+    const NeighbourPair& p = snapshot.frictional_pairs[c];
+    const auto it = std::lower_bound(slots_.begin(), slots_.end(), p);
+    if (p.i >= p.j || p.j >= particles_.size() || it == slots_.end() || *it != p)
+      throw InputError("checkpoint: frictional contact",
+                       "(" + std::to_string(p.i) + ", " + std::to_string(p.j) + ")",
+                       "a pair of particles within contact reach in the checkpoint's state");
+    const auto k = static_cast<std::size_t>(it - slots_.begin());
+    if (snapshot.frictional_states[c] == FrictionState::frictionless)
+      throw InputError("checkpoint: friction state", "frictionless", "sticking or sliding");
+    slot_state_[k] = snapshot.frictional_states[c];
+    for (std::size_t d = 0; d < 3; ++d)
+      y[spring_offset() + 3 * k + d] = snapshot.springs[3 * c + d];
+  }
+  return y;
 }
 
 }  // namespace thicken

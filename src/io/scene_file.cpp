@@ -559,10 +559,11 @@ Rule<double> number(Interval i, std::string_view note) {
 }
 
 void parse_run(const TableReader& top, RunSetup& setup) {
-  const TableReader t = top.required_table("run",
-                                           {"strain", "output_interval", "average_from",
-                                            "average_to", "trajectory_interval", "contact_strains"},
-                                           "a table [run] with strain");
+  const TableReader t = top.required_table(
+      "run",
+      {"strain", "output_interval", "average_from", "average_to", "trajectory_interval",
+       "contact_strains", "checkpoint_interval", "max_overlap"},
+      "a table [run] with strain");
   const double strain = t.get<double>("strain", number(above(0.0)));
   setup.strain = strain;
   // The default interval shrinks with a short run so that leaving the key out is always valid.
@@ -581,6 +582,10 @@ void parse_run(const TableReader& top, RunSetup& setup) {
       strain);
   setup.output.contact_strains =
       t.get_numbers("contact_strains", number(closed(0.0, strain), "within [0, run.strain]"));
+  setup.output.checkpoint_interval =
+      t.get<double>("checkpoint_interval", number(above(0.0)), defaults.checkpoint_interval);
+  setup.output.max_overlap =
+      t.get<double>("max_overlap", number(open(0.0, 2.0)), defaults.max_overlap);
   std::sort(setup.output.contact_strains.begin(), setup.output.contact_strains.end());
 }
 
@@ -655,6 +660,8 @@ RunSetup parse_scene(std::string_view text, std::string_view origin,
   setup.integrator = parse_integrator(top);
   setup.force_balance = parse_force_balance(top);
   parse_run(top, setup);
+  setup.source_text = std::string(text);
+  setup.source_origin = std::string(origin);
   return setup;
 }
 
@@ -699,7 +706,9 @@ nlohmann::json to_json(const RunSetup& setup) {
         {"average_from", setup.average.from},
         {"average_to", setup.average.to},
         {"trajectory_interval", setup.output.trajectory_interval},
-        {"contact_strains", setup.output.contact_strains}}},
+        {"contact_strains", setup.output.contact_strains},
+        {"checkpoint_interval", setup.output.checkpoint_interval},
+        {"max_overlap", setup.output.max_overlap}}},
   };
 }
 

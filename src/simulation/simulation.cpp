@@ -1,12 +1,16 @@
 #include "thicken/simulation/simulation.hpp"
 
+#include <cerrno>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <fstream>
 #include <limits>
 #include <map>
+#include <optional>
 
 #include "thicken/core/error.hpp"
+#include "thicken/core/number_text.hpp"
 #include "thicken/core/version.hpp"
 #include "thicken/dynamics/suspension_dynamics.hpp"
 #include "thicken/integrate/integrator.hpp"
@@ -177,184 +181,480 @@ double time_at_strain(const Integrator& integrator, std::size_t strain_index, do
   return 0.5 * (t_lo + t_hi);
 }
 
+IntegratorStatistics operator+(IntegratorStatistics a, const IntegratorStatistics& b) {
+  a.steps += b.steps;
+  a.rhs_evals += b.rhs_evals;
+  a.linear_rhs_evals += b.linear_rhs_evals;
+  a.error_test_failures += b.error_test_failures;
+  a.nonlinear_iterations += b.nonlinear_iterations;
+  a.nonlinear_failures += b.nonlinear_failures;
+  a.linear_iterations += b.linear_iterations;
+  a.root_evals += b.root_evals;
+  a.roots_found += b.roots_found;
+  a.restarts += b.restarts;
+  return a;
+}
+
+ResistanceSolverStatistics operator+(ResistanceSolverStatistics a,
+                                     const ResistanceSolverStatistics& b) {
+  a.factorizations += b.factorizations;
+  a.symbolic_analyses += b.symbolic_analyses;
+  a.solves += b.solves;
+  a.cg_iterations += b.cg_iterations;
+  a.matrix_non_zeros = b.matrix_non_zeros;  // of the last matrix
+  a.factor_non_zeros = b.factor_non_zeros;
+  a.factorize_seconds += b.factorize_seconds;
+  a.solve_seconds += b.solve_seconds;
+  return a;
+}
+
+// What to try after a failure, by its kind.
+std::string advice_for(const std::exception& e) {
+  if (dynamic_cast<const NumericalError*>(&e))
+    return "a NaN or Inf usually means overlapping particles under soft springs or a force "
+           "balance that broke down: look at largest_overlap in timeseries.csv, and try a stiffer "
+           "terms.contact_spring.normal_stiffness or a tighter integrator.rtol";
+  if (const auto* s = dynamic_cast<const SolverError*>(&e)) {
+    if (s->code() == -1)  // CV_TOO_MUCH_WORK
+      return "raise integrator.max_steps, or loosen integrator.rtol";
+    return "try a tighter integrator.rtol, a smaller integrator.max_step, or method = \"bdf\" if "
+           "another method is used; a stiff scene (large k_n, small delta) needs bdf";
+  }
+  const std::string what = e.what();
+  if (what.find("cg:") != std::string::npos || what.find("ldlt") != std::string::npos ||
+      what.find("cholmod") != std::string::npos)
+    return "raise force_balance.cg_max_iterations, or use force_balance.solver = \"ldlt\"";
+  if (what.find("overlap") != std::string::npos)
+    return "raise terms.contact_spring.normal_stiffness so that contacts stay shallow at this "
+           "stress, or raise run.max_overlap if such overlaps are acceptable";
+  if (what.find("writ") != std::string::npos)
+    return "free disk space or choose a writable --out, then resume";
+  return "see the message; resume with `thicken run --resume DIR` once the cause is fixed";
+}
+
+// Writes text to path through a temporary file and a rename: readers (a sweep collecting
+// results) never see a half-written file.
+void write_atomically(const std::filesystem::path& path, const std::string& text) {
+  const auto tmp = std::filesystem::path(path.string() + ".partial");
+  {
+    std::ofstream out(tmp, std::ios::binary);
+    out << text;
+    out.flush();
+    if (!out)
+      throw Error("writing " + path.string() + " failed: " + std::strerror(errno) +
+                  (errno == ENOSPC ? " (the disk is full)" : ""));
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) throw Error("writing " + path.string() + " failed: " + ec.message());
+}
+
+// One run, fresh or resumed from a checkpoint. The loop steps freely and interpolates the
+// outputs: the strain is a state variable (the time integral of a rate stress control decides),
+// so output times are found on the interpolant, at no cost in right-hand sides.
+class Run {
+ public:
+  Run(const RunSetup& setup, const Configuration& initial, const RunOptions& options,
+      const nlohmann::json& initial_report)
+      : setup_(setup),
+        options_(options),
+        dir_(options.output_directory),
+        initial_report_(initial_report),
+        system_(initial, setup.scene, setup.neighbours, setup.force_balance),
+        strain0_(initial.strain),
+        t_last_output_(initial.time) {
+    start_system();
+    y_ = system_.initial_state();
+    integrator_ = make_integrator(system_, setup_.integrator, initial.time, y_);
+    next_frame_ = strain0_;
+    const Observation first = system_.observe(initial.time, y_);
+    timeseries_.emplace(dir_ / "timeseries.csv", timeseries_columns(first));
+    record(first);
+    maybe_frame(initial.time, y_);
+    if (!setup_.output.contact_strains.empty() && setup_.output.contact_strains[0] <= 1e-9) {
+      write_contact_file(dir_ / "contacts_0.csv", strain0_, system_.contact_records(y_));
+      while (next_snapshot_ < setup_.output.contact_strains.size() &&
+             setup_.output.contact_strains[next_snapshot_] <= 1e-9)
+        ++next_snapshot_;
+    }
+    next_checkpoint_ = setup_.output.checkpoint_interval;
+  }
+
+  Run(const RunSetup& setup, const Checkpoint& c, const RunOptions& options)
+      : setup_(setup),
+        options_(options),
+        dir_(options.output_directory),
+        initial_report_(c.initial_report),
+        system_(c.configuration, setup.scene, setup.neighbours, setup.force_balance),
+        strain0_(c.run_start_strain),
+        t_last_output_(c.last_output_time) {
+    start_system();
+    y_ = system_.restore(c.dynamics);
+    integrator_before_ = c.integrator;
+    ++integrator_before_.restarts;
+    solver_before_ = c.force_balance;
+    wall_before_ = c.wall_seconds;
+    k_ = c.next_output;
+    next_frame_ = c.next_frame;
+    next_snapshot_ = c.next_contact_snapshot;
+    window_samples_ = c.window_samples;
+    integrator_ = make_integrator(system_, setup_.integrator, c.configuration.time, y_);
+    // The columns come from the table itself: an observation here would be work (and a warm
+    // start for the solver) that the uninterrupted run did not do.
+    timeseries_.emplace(CsvWriter::resume(dir_ / "timeseries.csv", c.timeseries_bytes));
+    if (c.trajectory_bytes > 0) {
+      std::error_code ec;
+      std::filesystem::resize_file(dir_ / "trajectory.xyz", c.trajectory_bytes, ec);
+      if (ec) throw Error("cannot cut trajectory.xyz back to the checkpoint: " + ec.message());
+      trajectory_.open(dir_ / "trajectory.xyz", std::ios::app);
+    }
+    const double done = c.configuration.strain - strain0_;
+    next_checkpoint_ = (std::floor(done / setup_.output.checkpoint_interval + 1e-9) + 1.0) *
+                       setup_.output.checkpoint_interval;
+    progress_.strain_at_start = done;
+  }
+
+  nlohmann::json execute() {
+    const std::string where = "at strain ";
+    try {
+      loop();
+    } catch (const InputError&) {
+      throw;
+    } catch (const std::exception& e) {
+      return fail(e);
+    }
+    if (stopped_) return finish(RunStatus::stopped);
+    return finish(RunStatus::complete);
+  }
+
+ private:
+  void start_system() {
+    system_.inject_nan_from_strain(options_.inject_nan_from_strain);
+    outputs_ =
+        static_cast<long>(std::llround(std::floor(setup_.strain / setup_.output.interval + 1e-9)));
+    progress_ = Progress{0.0, setup_.strain, 0.0, 0.0};
+  }
+
+  // Output k is at strain0 + k * interval; the last one exactly at strain0 + strain.
+  double output_strain(long k) const {
+    const double interval = setup_.output.interval;
+    return k == outputs_ &&
+                   std::abs(static_cast<double>(outputs_) * interval - setup_.strain) < 1e-9
+               ? strain0_ + setup_.strain
+               : strain0_ + static_cast<double>(k) * interval;
+  }
+
+  IntegratorStatistics statistics() const { return integrator_before_ + integrator_->statistics(); }
+  double wall_seconds() const { return wall_before_ + seconds_since(wall0_); }
+
+  void record(const Observation& o) {
+    const auto row = timeseries_row(o, statistics(), wall_seconds());
+    timeseries_->write_row(row);
+    const double done = o.strain - strain0_;
+    if (!setup_.average.contains(done + 1e-12) && !setup_.average.contains(done - 1e-12)) return;
+    for (std::size_t k = 0; k < row.size(); ++k)
+      if (is_averaged(timeseries_->columns()[k]))
+        window_samples_[timeseries_->columns()[k]].push_back(row[k]);
+  }
+
+  void maybe_frame(double t, std::span<const double> state) {
+    const double interval = setup_.output.trajectory_interval;
+    if (interval <= 0.0) return;
+    if (system_.strain(state) + 1e-9 < next_frame_) return;
+    if (!trajectory_.is_open()) trajectory_.open(dir_ / "trajectory.xyz");
+    write_xyz_frame(trajectory_, system_.configuration(t, state));
+    trajectory_.flush();
+    if (!trajectory_)
+      throw Error("writing " + (dir_ / "trajectory.xyz").string() +
+                  " failed: " + std::strerror(errno));
+    next_frame_ += interval;
+  }
+
+  void loop() {
+    double t_prev = integrator_->time(), s_prev = system_.strain(integrator_->state());
+    auto last_progress = Clock::now();
+    const std::size_t strain_index = system_.strain_index();
+    while (k_ <= outputs_) {
+      const auto result = integrator_->step();
+      y_.resize(system_.dimension());
+      const double t_now = integrator_->time(), s_now = integrator_->state()[strain_index];
+      bool restarted = false;
+      while (k_ <= outputs_ && s_now >= output_strain(k_)) {
+        const double t_k = time_at_strain(*integrator_, strain_index, output_strain(k_), t_prev,
+                                          s_prev, t_now, s_now, y_);
+        integrator_->interpolate(t_k, y_);
+        y_[strain_index] = output_strain(k_);  // exact, not within the root tolerance
+        output(t_k);
+        if (k_ <= outputs_ && output_strain(k_ - 1) - strain0_ >= next_checkpoint_ - 1e-9) {
+          // A periodic checkpoint: everything restarts from the output's state, as a resumed
+          // run will; the rest of this step (later outputs, a pending root) is redone.
+          write_checkpoint(t_k, y_, false);
+          y_ = system_.restart_at(y_);
+          integrator_before_ = statistics();
+          ++integrator_before_.restarts;
+          integrator_ = make_integrator(system_, setup_.integrator, t_k, y_);
+          while (next_checkpoint_ <= output_strain(k_ - 1) - strain0_ + 1e-9)
+            next_checkpoint_ += setup_.output.checkpoint_interval;
+          restarted = true;
+          break;
+        }
+      }
+      // Events (and, in the next step, a new spring-slot layout) come after the outputs, which
+      // interpolate on the last step.
+      if (!restarted && result == Integrator::StepResult::root) integrator_->handle_roots();
+      t_prev = integrator_->time();
+      s_prev = system_.strain(integrator_->state());
+      good_t_ = t_prev;
+      good_y_.assign(integrator_->state().begin(), integrator_->state().end());
+      good_relayouts_ = system_.events().relayouts;
+      if (options_.progress && seconds_since(last_progress) >= options_.progress_interval) {
+        progress_.strain_done = s_prev - strain0_;
+        progress_.wall_seconds = seconds_since(wall0_);
+        options_.progress(progress_);
+        last_progress = Clock::now();
+      }
+      if (k_ <= outputs_ && options_.stop_requested && options_.stop_requested()) {
+        write_checkpoint(good_t_, good_y_, false);
+        stopped_ = true;
+        return;
+      }
+    }
+    write_checkpoint(t_last_output_, y_, true);
+  }
+
+  void output(double t_k) {
+    const bool snapshot =
+        next_snapshot_ < setup_.output.contact_strains.size() &&
+        output_strain(k_) - strain0_ >= setup_.output.contact_strains[next_snapshot_] - 1e-9;
+    const Observation o = system_.observe(t_k, y_, snapshot);
+    record(o);
+    if (snapshot) {
+      write_contact_file(dir_ / ("contacts_" + std::to_string(next_snapshot_) + ".csv"), o.strain,
+                         o.contact_records);
+      // Requested strains that fall on the same output share its file.
+      while (next_snapshot_ < setup_.output.contact_strains.size() &&
+             output_strain(k_) - strain0_ >= setup_.output.contact_strains[next_snapshot_] - 1e-9)
+        ++next_snapshot_;
+    }
+    maybe_frame(t_k, y_);
+    integrator_->output_reached();
+    t_last_output_ = t_k;
+    ++k_;
+    if (o.largest_overlap > setup_.output.max_overlap)
+      throw Error("the largest overlap, " + number_text(o.largest_overlap) +
+                  " a, exceeds run.max_overlap = " + number_text(setup_.output.max_overlap) +
+                  " a: the contact springs are too soft for this load");
+  }
+
+  void write_checkpoint(double t, std::span<const double> y, bool complete) {
+    Checkpoint c;
+    c.scene_text = setup_.source_text;
+    c.scene_origin = setup_.source_origin;
+    c.scene_base_directory = setup_.base_directory;
+    c.initial_report = initial_report_;
+    c.configuration = system_.configuration(t, y);
+    const auto head = y.subspan(0, system_.strain_index());
+    for (std::size_t i = 0; i < c.configuration.particles.size(); ++i)
+      c.configuration.particles.position[i] = Vec3(head[3 * i], head[3 * i + 1], head[3 * i + 2]);
+    c.dynamics = system_.snapshot(y);
+    c.run_start_strain = strain0_;
+    c.next_output = k_;
+    c.next_frame = next_frame_;
+    c.next_contact_snapshot = next_snapshot_;
+    c.last_output_time = t_last_output_;
+    c.window_samples = window_samples_;
+    c.integrator = statistics();
+    if (const auto* ls = system_.solver_statistics()) c.force_balance = solver_before_ + *ls;
+    c.wall_seconds = wall_seconds();
+    c.timeseries_bytes = timeseries_->size();
+    if (trajectory_.is_open()) {
+      trajectory_.flush();
+      c.trajectory_bytes = static_cast<std::uintmax_t>(trajectory_.tellp());
+    }
+    c.complete = complete;
+    const auto t0 = Clock::now();
+    write_checkpoint_file(dir_ / "checkpoint.bin", c);
+    checkpoint_seconds_ += seconds_since(t0);
+    ++checkpoints_;
+    checkpoint_strain_ = system_.strain(y);
+  }
+
+  nlohmann::json fail(const std::exception& e) {
+    const double strain = good_y_.empty() ? strain0_ : system_.strain(good_y_);
+    std::string message = std::string(e.what()) + " (near strain " + number_text(strain) +
+                          ", t = " + number_text(good_y_.empty() ? 0.0 : good_t_) + ")";
+    std::string checkpoint_note;
+    if (!good_y_.empty()) {
+      try {
+        // A relayout may have happened in the failed step: lay the last good state out again.
+        std::vector<double> y = good_y_;
+        if (system_.events().relayouts != good_relayouts_ || y.size() != system_.dimension())
+          y = system_.new_layout(y);
+        write_checkpoint(good_t_, y, false);
+        checkpoint_note = "a checkpoint of the last good state (strain " + number_text(strain) +
+                          ") is in " + (dir_ / "checkpoint.bin").string() +
+                          "; `thicken run --resume " + dir_.string() + "` continues from it";
+      } catch (const std::exception& f) {
+        checkpoint_note = std::string("no checkpoint could be written: ") + f.what();
+      }
+    }
+    failure_ = {{"error", e.what()},
+                {"strain", strain},
+                {"advice", advice_for(e)},
+                {"checkpoint", checkpoint_note}};
+    try {
+      finish(RunStatus::failed);
+    } catch (const std::exception& f) {
+      message += "; the summary could not be written either: " + std::string(f.what());
+    }
+    throw RunFailure(message + ". What to try: " + advice_for(e) + ". " + checkpoint_note);
+  }
+
+  nlohmann::json finish(RunStatus status) {
+    const double final_strain = status == RunStatus::complete ? system_.strain(y_)
+                                : good_y_.empty()             ? strain0_
+                                                              : system_.strain(good_y_);
+    if (status == RunStatus::complete)
+      write_configuration_file(dir_ / "final.xyz", system_.configuration(t_last_output_, y_));
+    nlohmann::json summary;
+    summary["status"] = std::string(run_status_name(status));
+    if (status == RunStatus::failed) summary["failure"] = failure_;
+    summary["version"] = std::string(version());
+    summary["scene"] = to_json(setup_);
+    summary["initial_configuration"] = initial_report_;
+    summary["averaging_window"] = {
+        {"from", setup_.average.from},
+        {"to", setup_.average.to},
+        {"measured_from", "start of this run"},
+        {"samples", window_samples_.empty() ? 0 : window_samples_.begin()->second.size()}};
+    for (const auto& [column, values] : window_samples_) {
+      const MeanWithError m = block_average(values);
+      summary[column] = {{"mean", m.mean},
+                         {"sem", std::isnan(m.sem) ? nlohmann::json() : nlohmann::json(m.sem)}};
+    }
+    // Steady state (M9): the halves of the window must agree for the viscosity and f.
+    nlohmann::json steady = {{"tolerance_errors", 3.0}, {"steady", true}};
+    for (const char* column : {"eta_r", "f"}) {
+      const auto it = window_samples_.find(column);
+      if (it == window_samples_.end()) continue;
+      const SteadyStateCheck c = check_steady_state(it->second);
+      auto number = [](double x) {
+        return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json();
+      };
+      steady[column] = {{"first_half", number(c.first_half.mean)},
+                        {"second_half", number(c.second_half.mean)},
+                        {"drift", number(c.drift)},
+                        {"drift_error", number(c.drift_error)},
+                        {"steady", c.steady}};
+      steady["steady"] = steady["steady"].get<bool>() && c.steady;
+    }
+    summary["steady_state"] = steady;
+    const auto stats = statistics();
+    summary["solver"] = solver_json(stats);
+    summary["solver"]["method"] = integration_method_name(setup_.integrator.method);
+    if (const auto* ls = system_.solver_statistics())
+      summary["force_balance"] = force_balance_json(solver_before_ + *ls, setup_.force_balance);
+    summary["neighbour_builds"] = system_.neighbour_builds();
+    const double wall = wall_seconds();
+    {
+      const auto& t = system_.time_split();
+      summary["time_split"] = {{"neighbours", t.neighbours},
+                               {"pair_terms", t.pair_terms},
+                               {"friction", t.friction},
+                               {"assembly", t.assembly},
+                               {"factorize", t.factorize},
+                               {"solve", t.solve},
+                               {"events", t.events},
+                               {"relayout", t.relayout},
+                               {"checkpoints", checkpoint_seconds_},
+                               {"integrator_and_outputs", wall - t.total() - checkpoint_seconds_}};
+    }
+    if (system_.has_friction()) {
+      const auto& ev = system_.events();
+      summary["events"] = {{"friction_on", ev.friction_on},
+                           {"friction_off", ev.friction_off},
+                           {"stick_to_slide", ev.stick_to_slide},
+                           {"slide_to_stick", ev.slide_to_stick},
+                           {"relayouts", ev.relayouts},
+                           {"restarts", stats.restarts},
+                           {"root_function_evals", stats.root_evals},
+                           // Root functions depend on positions and springs only (no
+                           // velocities): locating an event costs no right-hand side.
+                           {"rhs_evals_locating_roots", 0}};
+    }
+    summary["checkpoints"] = {{"written_by_this_process", checkpoints_},
+                              {"last_strain", checkpoint_strain_},
+                              {"interval", setup_.output.checkpoint_interval},
+                              {"write_seconds", checkpoint_seconds_}};
+    summary["final_strain"] = final_strain;
+    summary["final_time"] = status == RunStatus::complete ? t_last_output_ : good_t_;
+    summary["wall_seconds"] = wall;
+    if (status == RunStatus::complete) {
+      progress_.strain_done = setup_.strain;
+      progress_.wall_seconds = seconds_since(wall0_);
+      if (options_.progress) options_.progress(progress_);
+    }
+    write_atomically(dir_ / "summary.json", summary.dump(2) + '\n');
+    return summary;
+  }
+
+  const RunSetup& setup_;
+  const RunOptions& options_;
+  std::filesystem::path dir_;
+  nlohmann::json initial_report_;
+  Clock::time_point wall0_ = Clock::now();
+  SuspensionDynamics system_;
+  std::unique_ptr<Integrator> integrator_;
+  std::vector<double> y_;
+  double strain0_ = 0.0;
+  long outputs_ = 0;
+  long k_ = 1;  // the next output
+  double t_last_output_ = 0.0;
+  double next_frame_ = 0.0;
+  std::size_t next_snapshot_ = 0;
+  double next_checkpoint_ = 0.0;  // strain since the start of the run
+  std::optional<CsvWriter> timeseries_;
+  std::ofstream trajectory_;
+  std::map<std::string, std::vector<double>> window_samples_;
+  IntegratorStatistics integrator_before_;    // of integrators replaced at checkpoints
+  ResistanceSolverStatistics solver_before_;  // of the processes before a resume
+  double wall_before_ = 0.0;
+  Progress progress_;
+  // The state after the last successful step: what a failure's checkpoint holds.
+  double good_t_ = 0.0;
+  std::vector<double> good_y_;
+  long good_relayouts_ = 0;
+  bool stopped_ = false;
+  nlohmann::json failure_;
+  long checkpoints_ = 0;
+  double checkpoint_seconds_ = 0.0;
+  double checkpoint_strain_ = std::numeric_limits<double>::quiet_NaN();
+};
+
 }  // namespace
+
+std::string_view run_status_name(RunStatus status) {
+  switch (status) {
+    case RunStatus::complete:
+      return "complete";
+    case RunStatus::stopped:
+      return "stopped";
+    case RunStatus::failed:
+      return "failed";
+  }
+  return "?";
+}
 
 nlohmann::json run_simulation(const RunSetup& setup, const Configuration& initial,
                               const RunOptions& options, const nlohmann::json& initial_report) {
-  const auto wall0 = Clock::now();
-  const auto& dir = options.output_directory;
-  SuspensionDynamics system(initial, setup.scene, setup.neighbours, setup.force_balance);
-  const std::size_t strain_index = system.strain_index();
-  std::vector<double> y = system.initial_state();
-  const auto integrator_owner = make_integrator(system, setup.integrator, initial.time, y);
-  Integrator& integrator = *integrator_owner;
+  Run run(setup, initial, options, initial_report);
+  return run.execute();
+}
 
-  const double strain0 = initial.strain;
-  const double interval = setup.output.interval;
-  const auto outputs = static_cast<long>(std::llround(std::floor(setup.strain / interval + 1e-9)));
-  // Output k is at strain0 + k * interval; the last one exactly at strain0 + strain.
-  auto output_strain = [&](long k) {
-    return k == outputs && std::abs(static_cast<double>(outputs) * interval - setup.strain) < 1e-9
-               ? strain0 + setup.strain
-               : strain0 + static_cast<double>(k) * interval;
-  };
-
-  Observation first = system.observe(initial.time, y);
-  CsvWriter timeseries(dir / "timeseries.csv", timeseries_columns(first));
-  std::map<std::string, std::vector<double>> window_samples;
-  auto record = [&](const Observation& o) {
-    const auto row = timeseries_row(o, integrator.statistics(), seconds_since(wall0));
-    timeseries.write_row(row);
-    const double done = o.strain - strain0;
-    if (!setup.average.contains(done + 1e-12) && !setup.average.contains(done - 1e-12)) return;
-    for (std::size_t k = 0; k < row.size(); ++k)
-      if (is_averaged(timeseries.columns()[k]))
-        window_samples[timeseries.columns()[k]].push_back(row[k]);
-  };
-  record(first);
-
-  std::ofstream trajectory;
-  const double traj_interval = setup.output.trajectory_interval;
-  double next_frame = strain0;
-  auto maybe_frame = [&](double t, std::span<const double> state) {
-    if (traj_interval <= 0.0) return;
-    if (system.strain(state) + 1e-9 < next_frame) return;
-    if (!trajectory.is_open()) trajectory.open(dir / "trajectory.xyz");
-    write_xyz_frame(trajectory, system.configuration(t, state));
-    trajectory.flush();
-    if (!trajectory) throw Error("writing " + (dir / "trajectory.xyz").string() + " failed");
-    next_frame += traj_interval;
-  };
-  maybe_frame(initial.time, y);
-
-  // Step freely and interpolate the outputs: the strain is a state variable (it is the time
-  // integral of a rate that stress control decides), so output times are found on the
-  // interpolant, at no cost in right-hand sides.
-  Progress progress{0.0, setup.strain, 0.0};
-  auto last_progress = Clock::now();
-  std::size_t next_snapshot = 0;  // index into setup.output.contact_strains
-  if (!setup.output.contact_strains.empty() && setup.output.contact_strains[0] <= 1e-9) {
-    write_contact_file(dir / "contacts_0.csv", strain0, system.contact_records(y));
-    while (next_snapshot < setup.output.contact_strains.size() &&
-           setup.output.contact_strains[next_snapshot] <= 1e-9)
-      ++next_snapshot;
-  }
-  double t_prev = integrator.time(), s_prev = system.strain(integrator.state());
-  double t_last_output = t_prev;
-  for (long k = 1; k <= outputs;) {
-    const auto result = integrator.step();
-    y.resize(system.dimension());
-    const double t_now = integrator.time(), s_now = integrator.state()[strain_index];
-    while (k <= outputs && s_now >= output_strain(k)) {
-      const double t_k = time_at_strain(integrator, strain_index, output_strain(k), t_prev, s_prev,
-                                        t_now, s_now, y);
-      integrator.interpolate(t_k, y);
-      y[strain_index] = output_strain(k);  // exact, not within the root tolerance
-      const bool snapshot =
-          next_snapshot < setup.output.contact_strains.size() &&
-          output_strain(k) - strain0 >= setup.output.contact_strains[next_snapshot] - 1e-9;
-      const Observation o = system.observe(t_k, y, snapshot);
-      record(o);
-      if (snapshot) {
-        write_contact_file(dir / ("contacts_" + std::to_string(next_snapshot) + ".csv"), o.strain,
-                           o.contact_records);
-        // Requested strains that fall on the same output share its file.
-        while (next_snapshot < setup.output.contact_strains.size() &&
-               output_strain(k) - strain0 >= setup.output.contact_strains[next_snapshot] - 1e-9)
-          ++next_snapshot;
-      }
-      maybe_frame(t_k, y);
-      integrator.output_reached();
-      t_last_output = t_k;
-      ++k;
-    }
-    // Events (and, in the next step, a new spring-slot layout) come after the outputs, which
-    // interpolate on the last step.
-    if (result == Integrator::StepResult::root) integrator.handle_roots();
-    t_prev = t_now;
-    s_prev = s_now;
-    if (options.progress && seconds_since(last_progress) >= options.progress_interval) {
-      progress.strain_done = s_now - strain0;
-      progress.wall_seconds = seconds_since(wall0);
-      options.progress(progress);
-      last_progress = Clock::now();
-    }
-  }
-  // y holds the state at the last output (strain0 + strain).
-  write_configuration_file(dir / "final.xyz", system.configuration(t_last_output, y));
-
-  nlohmann::json summary;
-  summary["version"] = std::string(version());
-  summary["scene"] = to_json(setup);
-  summary["initial_configuration"] = initial_report;
-  summary["averaging_window"] = {
-      {"from", setup.average.from},
-      {"to", setup.average.to},
-      {"measured_from", "start of this run"},
-      {"samples", window_samples.empty() ? 0 : window_samples.begin()->second.size()}};
-  for (const auto& [column, values] : window_samples) {
-    const MeanWithError m = block_average(values);
-    summary[column] = {{"mean", m.mean},
-                       {"sem", std::isnan(m.sem) ? nlohmann::json() : nlohmann::json(m.sem)}};
-  }
-  // Steady state (M9): the halves of the window must agree for the viscosity and f.
-  nlohmann::json steady = {{"tolerance_errors", 3.0}, {"steady", true}};
-  for (const char* column : {"eta_r", "f"}) {
-    const auto it = window_samples.find(column);
-    if (it == window_samples.end()) continue;
-    const SteadyStateCheck c = check_steady_state(it->second);
-    auto number = [](double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(); };
-    steady[column] = {{"first_half", number(c.first_half.mean)},
-                      {"second_half", number(c.second_half.mean)},
-                      {"drift", number(c.drift)},
-                      {"drift_error", number(c.drift_error)},
-                      {"steady", c.steady}};
-    steady["steady"] = steady["steady"].get<bool>() && c.steady;
-  }
-  summary["steady_state"] = steady;
-  const auto stats = integrator.statistics();
-  summary["solver"] = solver_json(stats);
-  summary["solver"]["method"] = integration_method_name(setup.integrator.method);
-  if (const auto* ls = system.solver_statistics())
-    summary["force_balance"] = force_balance_json(*ls, setup.force_balance);
-  summary["neighbour_builds"] = system.neighbour_builds();
-  {
-    const auto& t = system.time_split();
-    const double wall = seconds_since(wall0);
-    summary["time_split"] = {{"neighbours", t.neighbours},
-                             {"pair_terms", t.pair_terms},
-                             {"friction", t.friction},
-                             {"assembly", t.assembly},
-                             {"factorize", t.factorize},
-                             {"solve", t.solve},
-                             {"events", t.events},
-                             {"relayout", t.relayout},
-                             {"integrator_and_outputs", wall - t.total()}};
-  }
-  if (system.has_friction()) {
-    const auto& ev = system.events();
-    summary["events"] = {{"friction_on", ev.friction_on},
-                         {"friction_off", ev.friction_off},
-                         {"stick_to_slide", ev.stick_to_slide},
-                         {"slide_to_stick", ev.slide_to_stick},
-                         {"relayouts", ev.relayouts},
-                         {"restarts", stats.restarts},
-                         {"root_function_evals", stats.root_evals},
-                         // Root functions depend on positions and springs only (no velocities):
-                         // locating an event costs no right-hand side.
-                         {"rhs_evals_locating_roots", 0}};
-  }
-  summary["final_strain"] = system.strain(y);
-  summary["final_time"] = t_last_output;
-  summary["wall_seconds"] = seconds_since(wall0);
-  progress.strain_done = setup.strain;
-  progress.wall_seconds = summary["wall_seconds"];
-  if (options.progress) options.progress(progress);
-
-  std::ofstream out(dir / "summary.json");
-  out << summary.dump(2) << '\n';
-  if (!out) throw Error("writing " + (dir / "summary.json").string() + " failed");
-  return summary;
+nlohmann::json resume_simulation(const RunSetup& setup, const Checkpoint& checkpoint,
+                                 const RunOptions& options) {
+  Run run(setup, checkpoint, options);
+  return run.execute();
 }
 
 }  // namespace thicken

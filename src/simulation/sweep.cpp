@@ -48,7 +48,7 @@ bool run_is_complete(const SweepPlan& plan, const SweepRun& run) {
   if (!in) return false;
   try {
     const auto j = nlohmann::json::parse(in);
-    return j.contains("final_strain");
+    return j.value("status", "") == "complete";
   } catch (const nlohmann::json::exception&) {
     return false;
   }
@@ -62,8 +62,8 @@ void write_sweep_scenes(const SweepPlan& plan) {
 std::string run_command_line(const SweepPlan& plan, const SweepRun& run,
                              const std::filesystem::path& executable) {
   return quoted(executable) + " run " + quoted(plan.scene_path(run)) + " --out " +
-         quoted(plan.run_directory(run)) + " --force --quiet > " + quoted(plan.log_path(run)) +
-         " 2>&1";
+         quoted(plan.run_directory(run)) + " --resume-or-start --quiet >> " +
+         quoted(plan.log_path(run)) + " 2>&1";
 }
 
 void collect_flow_curve(const SweepPlan& plan, std::vector<std::string>& missing) {

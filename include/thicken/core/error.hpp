@@ -29,6 +29,12 @@ class RecoverableError : public Error {
   using Error::Error;
 };
 
+// A NaN or Inf in the state or the right-hand side: the run cannot continue from there.
+class NumericalError : public Error {
+ public:
+  using Error::Error;
+};
+
 // A SUNDIALS call returned a failure code.
 class SolverError : public Error {
  public:

@@ -43,6 +43,10 @@ class ResistanceSolver {
   // x = R^-1 b. slot names an independent right-hand side (0, 1, ...) whose last solution warm
   // starts an iterative solver.
   virtual void solve(const Eigen::VectorXd& b, Eigen::VectorXd& x, int slot = 0) = 0;
+  // Drops what earlier solves left behind (an iterative solver's warm starts), so that the next
+  // solves depend only on their own matrix and right-hand side: a run restored from a checkpoint
+  // then repeats the original to round-off.
+  virtual void forget_history() {}
   const ResistanceSolverStatistics& statistics() const { return stats_; }
 
  protected:

@@ -15,6 +15,7 @@
 //   rate control:     one solve, R_FU dU = F_C + gamma_dot R_FE : E_hat.
 //   stress control:   two solves with one factorisation, dU_E = R^-1 R_FE : E_hat and
 //                     dU_C = R^-1 F_C, then gamma_dot = (sigma* - S_C) / S_H (M8).
+#include <limits>
 #include <memory>
 #include <optional>
 #include <span>
@@ -23,6 +24,7 @@
 #include <Eigen/Core>
 
 #include "thicken/dynamics/contributions.hpp"
+#include "thicken/dynamics/dynamics_snapshot.hpp"
 #include "thicken/dynamics/observation.hpp"
 #include "thicken/dynamics/resistance_matrix.hpp"
 #include "thicken/dynamics/resistance_solver.hpp"
@@ -62,30 +64,9 @@ class SuspensionDynamics final : public OdeSystem {
   void root_directions(std::span<int> direction) const override;
   EventJump on_roots(double t, std::span<double> y, std::span<const int> which) override;
 
-  // Friction events so far, by kind.
-  struct EventCounts {
-    long friction_on = 0;     // F_n rose through F*
-    long friction_off = 0;    // F_n fell below F* (1 - hysteresis): spring zeroed
-    long stick_to_slide = 0;  // k_t |xi| reached the Coulomb limit
-    long slide_to_stick = 0;  // it fell back below
-    long relayouts = 0;       // spring-slot layouts rebuilt (integrator re-created)
-  };
+  using EventCounts = FrictionEventCounts;
   const EventCounts& events() const { return events_; }
-
-  // Wall seconds spent in each part of the right-hand sides, root functions and relayouts so far.
-  struct TimeSplit {
-    double neighbours = 0.0;  // neighbour-list checks and rebuilds
-    double pair_terms = 0.0;  // the pair driver: contact forces, lubrication coefficients
-    double friction = 0.0;    // tangential spring forces and spring rates
-    double assembly = 0.0;    // building R_FU and its forcing
-    double factorize = 0.0;   // factorisation (or preconditioner setup)
-    double solve = 0.0;       // linear solves and the stress-control rate
-    double events = 0.0;      // root functions and switches
-    double relayout = 0.0;    // spring-slot layouts
-    double total() const {
-      return neighbours + pair_terms + friction + assembly + factorize + solve + events + relayout;
-    }
-  };
+  using TimeSplit = DynamicsTimeSplit;
   const TimeSplit& time_split() const { return time_; }
   bool has_friction() const { return friction_.has_value(); }
   // True when the spring-slot layout must be rebuilt before the next step (half its skin used).
@@ -94,6 +75,20 @@ class SuspensionDynamics final : public OdeSystem {
   std::vector<double> new_layout(std::span<const double> y) override;
 
   std::vector<double> initial_state() const;
+
+  // Checkpoints (io/checkpoint_file): snapshot() records what the state y at time t does not
+  // hold; restore() continues from a snapshot taken by this scene's dynamics (in this process
+  // or another) and returns the state to integrate from. restore() starts afresh: neighbour
+  // list, spring-slot layout and the linear solver's warm start are rebuilt from the snapshot
+  // alone, so a run restored in a new process continues exactly as one restored in place
+  // (restart_at).
+  DynamicsSnapshot snapshot(std::span<const double> y) const;
+  std::vector<double> restore(const DynamicsSnapshot& snapshot);
+  std::vector<double> restart_at(std::span<const double> y) { return restore(snapshot(y)); }
+
+  // A fault for tests of the failure handling: from this strain on, every right-hand side
+  // returns a NaN velocity (which the finite-value check then reports). Infinite: never.
+  void inject_nan_from_strain(double strain) { nan_from_strain_ = strain; }
   std::size_t strain_index() const { return 3 * particles_.size(); }
   double strain(std::span<const double> y) const { return y[strain_index()]; }
   bool is_stress_controlled() const { return std::holds_alternative<StressControl>(control_); }
@@ -108,7 +103,9 @@ class SuspensionDynamics final : public OdeSystem {
 
   const Particles& particles() const { return particles_; }
   const LeesEdwardsBox& box() const { return box_; }
-  std::size_t neighbour_builds() const { return neighbours_.build_count(); }
+  long neighbour_builds() const {
+    return neighbour_builds_before_ + static_cast<long>(neighbours_.build_count());
+  }
   bool has_resistance_terms() const { return has_resistance_; }
   const ResistanceSolverStatistics* solver_statistics() const {
     return solver_ ? &solver_->statistics() : nullptr;
@@ -118,6 +115,7 @@ class SuspensionDynamics final : public OdeSystem {
   std::span<const Vec3> positions(std::span<const double> y) const;
   // Everything a right-hand side or an observation needs: forces, velocities, rate, stress parts.
   void evaluate(std::span<const double> y, bool want_stress);
+  void write_rates(std::span<const double> y, std::span<double> ydot);
   void solve_hydrodynamic();
   Mat3 stresslet_sum(std::size_t term, const Eigen::VectorXd& velocity, const Mat3& e) const;
   std::size_t spring_offset() const { return 3 * particles_.size() + 1; }
@@ -157,6 +155,8 @@ class SuspensionDynamics final : public OdeSystem {
   TimeSplit time_;
   std::vector<SlotGeometry> slot_geometry_;  // scratch of one evaluation
   Mat3 friction_virial_ = Mat3::Zero();
+  long neighbour_builds_before_ = 0;  // by the dynamics a restored snapshot came from
+  double nan_from_strain_ = std::numeric_limits<double>::infinity();
 
   // Scratch of one evaluation, reused: no allocation per right-hand side once sized.
   Contributions contributions_;

@@ -11,6 +11,12 @@ struct OutputSettings {
   // Strains (since the start of the run) at which every contact is written to
   // contacts_<k>.csv: at the first output at or after each.
   std::vector<double> contact_strains;
+  // Strain between checkpoints (checkpoint.bin, at the first output at or after each multiple),
+  // > 0; a checkpoint is also written at the end and when the run is stopped or fails.
+  double checkpoint_interval = 0.1;
+  // Largest overlap of two surfaces allowed, in a (the small radius), in (0, 2): beyond it the
+  // contact springs are too soft for the load and the run stops with an explanation.
+  double max_overlap = 0.5;
 };
 
 }  // namespace thicken

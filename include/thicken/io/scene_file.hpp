@@ -27,6 +27,9 @@ struct RunSetup {
   OutputSettings output;
   StrainWindow average;  // steady-state window, within [0, strain] of this run's strain axis
   std::filesystem::path base_directory;  // where relative paths in the file are resolved
+  // The text parsed and its origin, kept so that a checkpoint can carry its own scene.
+  std::string source_text;
+  std::string source_origin;
 };
 
 // Parses scene text; origin names the source in error messages (a path or "<default scene>").

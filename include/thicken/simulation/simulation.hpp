@@ -4,19 +4,26 @@
 // io together; the CLI and the example drivers call it.
 #include <filesystem>
 #include <functional>
+#include <limits>
+#include <string_view>
 
 #include <nlohmann/json.hpp>
 
+#include "thicken/core/error.hpp"
+#include "thicken/io/checkpoint_file.hpp"
 #include "thicken/io/scene_file.hpp"
 #include "thicken/scene/configuration.hpp"
 
 namespace thicken {
 
 struct Progress {
-  double strain_done = 0.0;   // strain sheared so far in this run
-  double strain_total = 0.0;  // strain this run will shear
-  double wall_seconds = 0.0;
-  double strain_per_second() const { return wall_seconds > 0 ? strain_done / wall_seconds : 0.0; }
+  double strain_done = 0.0;      // strain sheared so far in this run
+  double strain_total = 0.0;     // strain this run will shear
+  double wall_seconds = 0.0;     // since this process started the run (or resumed it)
+  double strain_at_start = 0.0;  // strain_done when this process started (0, or a checkpoint's)
+  double strain_per_second() const {
+    return wall_seconds > 0 ? (strain_done - strain_at_start) / wall_seconds : 0.0;
+  }
   double seconds_left() const;
 };
 using ProgressCallback = std::function<void(const Progress&)>;
@@ -25,15 +32,42 @@ using ProgressCallback = std::function<void(const Progress&)>;
 // largest overlap left) go into *report when given.
 Configuration make_initial_configuration(const RunSetup& setup, nlohmann::json* report = nullptr);
 
+// How a run ended (summary.json "status"): sheared by its whole strain, stopped on request
+// (a signal) with a checkpoint to resume from, or failed with a checkpoint of its last good state.
+enum class RunStatus { complete, stopped, failed };
+std::string_view run_status_name(RunStatus status);
+
 struct RunOptions {
   std::filesystem::path output_directory;
   ProgressCallback progress;       // called after steps, at most a few times per second
   double progress_interval = 0.5;  // wall seconds between progress calls
+  // Polled after every step: when it returns true the run writes a checkpoint and its summary
+  // so far, and returns with status "stopped" (the CLI's SIGINT/SIGTERM handler sets it).
+  std::function<bool()> stop_requested;
+  // A fault for tests of the failure handling: NaN right-hand sides from this strain on.
+  double inject_nan_from_strain = std::numeric_limits<double>::infinity();
+};
+
+// A run that could not go on: its summary (status "failed", with the reason) and a checkpoint
+// of its last good state are written before this is thrown. what() says what failed, where, and
+// what to try.
+class RunFailure : public Error {
+ public:
+  using Error::Error;
 };
 
 // Runs the setup from `initial` and returns the summary (also written to summary.json).
-// The output directory must exist (io/output_directory prepares it).
+// The output directory must exist (io/output_directory prepares it). Checkpoints go to
+// checkpoint.bin in it: every setup.output.checkpoint_interval of strain, at the end, on a stop
+// request and on a failure. At each periodic checkpoint the integrator, neighbour list, spring
+// layout and solver warm starts start afresh, exactly as a resumed run does, so that a run
+// resumed from any checkpoint repeats the uninterrupted one to round-off.
 nlohmann::json run_simulation(const RunSetup& setup, const Configuration& initial,
                               const RunOptions& options, const nlohmann::json& initial_report = {});
+
+// Continues a run from a checkpoint of it (setup parsed from checkpoint.scene_text), appending to
+// the outputs in options.output_directory after cutting them back to the checkpoint.
+nlohmann::json resume_simulation(const RunSetup& setup, const Checkpoint& checkpoint,
+                                 const RunOptions& options);
 
 }  // namespace thicken

@@ -10,7 +10,9 @@
 
 namespace thicken {
 
-// Complete: the run's summary.json exists and parses (it is written last, when a run ends).
+// Complete: the run's summary.json says status "complete" (a stopped or failed run writes one
+// too, with its status; a run that is interrupted is resumed from its checkpoint, see
+// `thicken run --resume-or-start`).
 bool run_is_complete(const SweepPlan& plan, const SweepRun& run);
 
 // Writes scenes/<name>.toml for every run (unchanged files are left alone).

@@ -1,0 +1,49 @@
+#pragma once
+// What a SuspensionDynamics holds besides its scene and its ODE state's coordinates: the friction
+// states and springs of its contacts, and its running counters. With the coordinates it is
+// everything a checkpoint needs to continue a run (io/checkpoint_file).
+#include <vector>
+
+#include "thicken/neighbours/neighbour_list.hpp"
+#include "thicken/terms/clm_friction.hpp"
+
+namespace thicken {
+
+// Friction events so far, by kind.
+struct FrictionEventCounts {
+  long friction_on = 0;     // F_n rose through F*
+  long friction_off = 0;    // F_n fell below F* (1 - hysteresis): spring zeroed
+  long stick_to_slide = 0;  // k_t |xi| reached the Coulomb limit
+  long slide_to_stick = 0;  // it fell back below
+  long relayouts = 0;       // spring-slot layouts rebuilt (integrator re-created)
+};
+
+// Wall seconds spent in each part of the right-hand sides, root functions and relayouts so far.
+struct DynamicsTimeSplit {
+  double neighbours = 0.0;  // neighbour-list checks and rebuilds
+  double pair_terms = 0.0;  // the pair driver: contact forces, lubrication coefficients
+  double friction = 0.0;    // tangential spring forces and spring rates
+  double assembly = 0.0;    // building R_FU and its forcing
+  double factorize = 0.0;   // factorisation (or preconditioner setup)
+  double solve = 0.0;       // linear solves and the stress-control rate
+  double events = 0.0;      // root functions and switches
+  double relayout = 0.0;    // spring-slot layouts
+  double total() const {
+    return neighbours + pair_terms + friction + assembly + factorize + solve + events + relayout;
+  }
+};
+
+struct DynamicsSnapshot {
+  // The head of the ODE state: unwrapped centres (3N) and the strain.
+  std::vector<double> coordinates;
+  // The contacts that are frictional (sticking or sliding), sorted, with their springs (3 each).
+  // Frictionless contacts carry no spring (it is zero), so they need no entry.
+  std::vector<NeighbourPair> frictional_pairs;
+  std::vector<FrictionState> frictional_states;
+  std::vector<double> springs;
+  FrictionEventCounts events;
+  DynamicsTimeSplit time_split;
+  long neighbour_builds = 0;
+};
+
+}  // namespace thicken

@@ -1,0 +1,393 @@
+#include "thicken/io/checkpoint_file.hpp"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <bit>
+#include <cerrno>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+
+#include "thicken/core/error.hpp"
+
+namespace thicken {
+namespace {
+
+using json = nlohmann::json;
+static_assert(std::endian::native == std::endian::little,
+              "checkpoints store doubles as little-endian bytes");
+
+constexpr std::string_view kMagic = "thicken checkpoint\n";
+
+std::uint64_t fnv1a64(std::string_view bytes) {
+  std::uint64_t h = 0xcbf29ce484222325ULL;
+  for (const char c : bytes) {
+    h ^= static_cast<unsigned char>(c);
+    h *= 0x100000001b3ULL;
+  }
+  return h;
+}
+
+std::string hex(std::uint64_t v) {
+  static const char* digits = "0123456789abcdef";
+  std::string s(16, '0');
+  for (int k = 15; k >= 0; --k, v >>= 4) s[static_cast<std::size_t>(k)] = digits[v & 0xf];
+  return s;
+}
+
+// Arrays of numbers go in as byte strings: 8 bytes per double, no per-element overhead.
+template <class T>
+json blob(const std::vector<T>& v) {
+  std::vector<std::uint8_t> bytes(v.size() * sizeof(T));
+  if (!v.empty()) std::memcpy(bytes.data(), v.data(), bytes.size());
+  return json::binary(std::move(bytes));
+}
+
+json statistics_json(const IntegratorStatistics& s) {
+  return {{"steps", s.steps},
+          {"rhs_evals", s.rhs_evals},
+          {"linear_rhs_evals", s.linear_rhs_evals},
+          {"error_test_failures", s.error_test_failures},
+          {"nonlinear_iterations", s.nonlinear_iterations},
+          {"nonlinear_failures", s.nonlinear_failures},
+          {"linear_iterations", s.linear_iterations},
+          {"root_evals", s.root_evals},
+          {"roots_found", s.roots_found},
+          {"restarts", s.restarts}};
+}
+
+json solver_json(const ResistanceSolverStatistics& s) {
+  return {{"factorizations", s.factorizations},
+          {"symbolic_analyses", s.symbolic_analyses},
+          {"solves", s.solves},
+          {"cg_iterations", s.cg_iterations},
+          {"matrix_non_zeros", s.matrix_non_zeros},
+          {"factor_non_zeros", s.factor_non_zeros},
+          {"factorize_seconds", s.factorize_seconds},
+          {"solve_seconds", s.solve_seconds}};
+}
+
+json dynamics_json(const DynamicsSnapshot& d) {
+  std::vector<std::uint32_t> pairs;
+  for (const auto& p : d.frictional_pairs) pairs.insert(pairs.end(), {p.i, p.j});
+  std::vector<std::uint8_t> states;
+  for (const auto s : d.frictional_states) states.push_back(static_cast<std::uint8_t>(s));
+  const auto& e = d.events;
+  const auto& t = d.time_split;
+  return {{"coordinates", blob(d.coordinates)},
+          {"frictional_pairs", blob(pairs)},
+          {"frictional_states", blob(states)},
+          {"springs", blob(d.springs)},
+          {"events",
+           {{"friction_on", e.friction_on},
+            {"friction_off", e.friction_off},
+            {"stick_to_slide", e.stick_to_slide},
+            {"slide_to_stick", e.slide_to_stick},
+            {"relayouts", e.relayouts}}},
+          {"time_split",
+           {{"neighbours", t.neighbours},
+            {"pair_terms", t.pair_terms},
+            {"friction", t.friction},
+            {"assembly", t.assembly},
+            {"factorize", t.factorize},
+            {"solve", t.solve},
+            {"events", t.events},
+            {"relayout", t.relayout}}},
+          {"neighbour_builds", d.neighbour_builds}};
+}
+
+// ---------------------------------------------------------------------------------------------
+// Reading: every field is checked, so that no file, however damaged, gets past with nonsense.
+
+class Reader {
+ public:
+  Reader(const json& j, std::string name, std::string path) : j_(j), name_(std::move(name)) {
+    path_ = path.empty() ? std::string() : path + ".";
+    if (!j_.is_object()) fail(path.empty() ? "(document)" : path, "an object");
+  }
+  Reader sub(const char* key) const { return Reader(at(key), name_, path_ + key); }
+  const json& at(const char* key) const {
+    const auto it = j_.find(key);
+    if (it == j_.end()) fail(key, "present");
+    return *it;
+  }
+  double number(const char* key) const {
+    const json& v = at(key);
+    if (!v.is_number()) fail(key, "a number");
+    return v.get<double>();
+  }
+  long integer(const char* key, long lo = 0) const {
+    const json& v = at(key);
+    if (!v.is_number_integer() || v.get<long long>() < lo)
+      fail(key, "an integer >= " + std::to_string(lo));
+    return static_cast<long>(v.get<long long>());
+  }
+  bool boolean(const char* key) const {
+    const json& v = at(key);
+    if (!v.is_boolean()) fail(key, "true or false");
+    return v.get<bool>();
+  }
+  std::string text(const char* key) const {
+    const json& v = at(key);
+    if (!v.is_string()) fail(key, "a string");
+    return v.get<std::string>();
+  }
+  template <class T>
+  std::vector<T> array(const char* key) const {
+    const json& v = at(key);
+    if (!v.is_binary() || v.get_binary().size() % sizeof(T) != 0)
+      fail(key, "a byte string of " + std::to_string(sizeof(T)) + "-byte values");
+    const auto& bytes = v.get_binary();
+    std::vector<T> out(bytes.size() / sizeof(T));
+    if (!out.empty()) std::memcpy(out.data(), bytes.data(), bytes.size());
+    return out;
+  }
+  const json& object() const { return j_; }
+  [[noreturn]] void fail(const std::string& key, const std::string& allowed) const {
+    throw InputError(name_ + ": checkpoint field " + path_ + key, "(damaged or missing)", allowed);
+  }
+
+ private:
+  const json& j_;
+  std::string name_;
+  std::string path_;
+};
+
+IntegratorStatistics read_statistics(const Reader& r) {
+  IntegratorStatistics s;
+  s.steps = r.integer("steps");
+  s.rhs_evals = r.integer("rhs_evals");
+  s.linear_rhs_evals = r.integer("linear_rhs_evals");
+  s.error_test_failures = r.integer("error_test_failures");
+  s.nonlinear_iterations = r.integer("nonlinear_iterations");
+  s.nonlinear_failures = r.integer("nonlinear_failures");
+  s.linear_iterations = r.integer("linear_iterations");
+  s.root_evals = r.integer("root_evals");
+  s.roots_found = r.integer("roots_found");
+  s.restarts = r.integer("restarts");
+  return s;
+}
+
+ResistanceSolverStatistics read_solver(const Reader& r) {
+  ResistanceSolverStatistics s;
+  s.factorizations = r.integer("factorizations");
+  s.symbolic_analyses = r.integer("symbolic_analyses");
+  s.solves = r.integer("solves");
+  s.cg_iterations = r.integer("cg_iterations");
+  s.matrix_non_zeros = static_cast<std::size_t>(r.integer("matrix_non_zeros"));
+  s.factor_non_zeros = static_cast<std::size_t>(r.integer("factor_non_zeros"));
+  s.factorize_seconds = r.number("factorize_seconds");
+  s.solve_seconds = r.number("solve_seconds");
+  return s;
+}
+
+DynamicsSnapshot read_dynamics(const Reader& r) {
+  DynamicsSnapshot d;
+  d.coordinates = r.array<double>("coordinates");
+  const auto pairs = r.array<std::uint32_t>("frictional_pairs");
+  const auto states = r.array<std::uint8_t>("frictional_states");
+  d.springs = r.array<double>("springs");
+  if (pairs.size() != 2 * states.size() || d.springs.size() != 3 * states.size())
+    r.fail("frictional_pairs", "two indices, one state and three springs per contact");
+  for (std::size_t k = 0; k < states.size(); ++k) {
+    d.frictional_pairs.push_back({pairs[2 * k], pairs[2 * k + 1]});
+    if (states[k] > static_cast<std::uint8_t>(FrictionState::sliding))
+      r.fail("frictional_states", "0, 1 or 2 (frictionless, sticking, sliding)");
+    d.frictional_states.push_back(static_cast<FrictionState>(states[k]));
+  }
+  const Reader e = r.sub("events");
+  d.events = {e.integer("friction_on"), e.integer("friction_off"), e.integer("stick_to_slide"),
+              e.integer("slide_to_stick"), e.integer("relayouts")};
+  const Reader t = r.sub("time_split");
+  d.time_split = {t.number("neighbours"), t.number("pair_terms"), t.number("friction"),
+                  t.number("assembly"),   t.number("factorize"),  t.number("solve"),
+                  t.number("events"),     t.number("relayout")};
+  d.neighbour_builds = r.integer("neighbour_builds");
+  return d;
+}
+
+[[noreturn]] void refuse(const std::string& name, const std::string& why) {
+  throw InputError(name + " is not a usable checkpoint: " + why);
+}
+
+}  // namespace
+
+std::string encode_checkpoint(const Checkpoint& c) {
+  std::vector<double> radius = c.configuration.particles.radius;
+  std::vector<std::uint8_t> species;
+  for (const auto s : c.configuration.particles.species)
+    species.push_back(static_cast<std::uint8_t>(s));
+  json samples = json::object();
+  for (const auto& [column, values] : c.window_samples) samples[column] = blob(values);
+  const json doc = {{"format", checkpoint_format_version},
+                    {"scene",
+                     {{"text", c.scene_text},
+                      {"origin", c.scene_origin},
+                      {"base_directory", c.scene_base_directory.string()}}},
+                    {"initial_report", c.initial_report},
+                    {"configuration",
+                     {{"radius", blob(radius)},
+                      {"species", blob(species)},
+                      {"box_edge", c.configuration.box.edge()},
+                      {"strain", c.configuration.strain},
+                      {"time", c.configuration.time}}},
+                    {"dynamics", dynamics_json(c.dynamics)},
+                    {"driver",
+                     {{"run_start_strain", c.run_start_strain},
+                      {"next_output", c.next_output},
+                      {"next_frame", c.next_frame},
+                      {"next_contact_snapshot", c.next_contact_snapshot},
+                      {"last_output_time", c.last_output_time},
+                      {"window_samples", samples},
+                      {"integrator", statistics_json(c.integrator)},
+                      {"force_balance", solver_json(c.force_balance)},
+                      {"wall_seconds", c.wall_seconds},
+                      {"timeseries_bytes", c.timeseries_bytes},
+                      {"trajectory_bytes", c.trajectory_bytes},
+                      {"complete", c.complete}}}};
+  const std::vector<std::uint8_t> cbor = json::to_cbor(doc);
+  const std::string_view body(reinterpret_cast<const char*>(cbor.data()), cbor.size());
+  std::string out(kMagic);
+  out += "format " + std::to_string(checkpoint_format_version) + "\n";
+  out += "bytes " + std::to_string(body.size()) + "\n";
+  out += "fnv1a64 " + hex(fnv1a64(body)) + "\n";
+  out += body;
+  return out;
+}
+
+Checkpoint decode_checkpoint(std::string_view bytes, const std::string& name) {
+  if (bytes.substr(0, kMagic.size()) != kMagic)
+    refuse(name, "it does not start with \"thicken checkpoint\" (another kind of file?)");
+  std::size_t pos = kMagic.size();
+  auto header_line = [&](std::string_view key) {
+    const std::size_t end = bytes.find('\n', pos);
+    if (end == std::string_view::npos || end - pos > 64)
+      refuse(name, "its header is cut short (a truncated file?)");
+    const std::string_view line = bytes.substr(pos, end - pos);
+    pos = end + 1;
+    if (line.substr(0, key.size() + 1) != std::string(key) + " ")
+      refuse(name, "header line \"" + std::string(line) + "\" where \"" + std::string(key) +
+                       " ...\" belongs");
+    return std::string(line.substr(key.size() + 1));
+  };
+  const std::string format = header_line("format");
+  if (format != std::to_string(checkpoint_format_version))
+    refuse(name, "format " + format + ", while this build reads format " +
+                     std::to_string(checkpoint_format_version));
+  const std::string length = header_line("bytes");
+  const std::string checksum = header_line("fnv1a64");
+  const std::string_view body = bytes.substr(pos);
+  if (length.empty() || length.find_first_not_of("0123456789") != std::string::npos ||
+      length.size() > 15)
+    refuse(name, "its length field \"" + length + "\" is not a number");
+  if (std::stoull(length) != body.size())
+    refuse(name, "it holds " + std::to_string(body.size()) + " bytes of data where its header " +
+                     "says " + length + " (a truncated or partly written file)");
+  if (hex(fnv1a64(body)) != checksum)
+    refuse(name, "its checksum does not match its contents (the file is damaged)");
+
+  json doc;
+  try {
+    doc = json::from_cbor(body.begin(), body.end());
+  } catch (const json::exception& e) {
+    refuse(name, std::string("its data cannot be decoded: ") + e.what());
+  }
+  try {
+    const Reader r(doc, name, "");
+    if (r.integer("format") != checkpoint_format_version) r.fail("format", "1");
+    Checkpoint c;
+    const Reader scene = r.sub("scene");
+    c.scene_text = scene.text("text");
+    c.scene_origin = scene.text("origin");
+    c.scene_base_directory = scene.text("base_directory");
+    c.initial_report = r.at("initial_report");
+    const Reader conf = r.sub("configuration");
+    const auto radius = conf.array<double>("radius");
+    const auto species = conf.array<std::uint8_t>("species");
+    const double edge = conf.number("box_edge");
+    if (!(edge > 0.0) || !std::isfinite(edge)) conf.fail("box_edge", "a finite length > 0");
+    if (species.size() != radius.size()) conf.fail("species", "one per radius");
+    c.configuration.box = LeesEdwardsBox(edge);
+    c.configuration.strain = conf.number("strain");
+    c.configuration.time = conf.number("time");
+    c.dynamics = read_dynamics(r.sub("dynamics"));
+    const std::vector<double>& y = c.dynamics.coordinates;
+    if (y.size() != 3 * radius.size() + 1)
+      r.sub("dynamics").fail("coordinates", "3 per particle and the strain");
+    for (std::size_t i = 0; i < radius.size(); ++i) {
+      if (!(radius[i] > 0.0) || !std::isfinite(radius[i])) conf.fail("radius", "finite, > 0");
+      if (species[i] != 1 && species[i] != 2) conf.fail("species", "1 (large) or 2 (small)");
+      c.configuration.particles.add(Vec3(y[3 * i], y[3 * i + 1], y[3 * i + 2]), radius[i],
+                                    static_cast<Species>(species[i]));
+    }
+    const Reader d = r.sub("driver");
+    c.run_start_strain = d.number("run_start_strain");
+    c.next_output = d.integer("next_output", 1);
+    c.next_frame = d.number("next_frame");
+    c.next_contact_snapshot = static_cast<std::size_t>(d.integer("next_contact_snapshot"));
+    c.last_output_time = d.number("last_output_time");
+    const Reader samples = d.sub("window_samples");
+    for (const auto& [column, values] : samples.object().items())
+      c.window_samples[column] = samples.array<double>(column.c_str());
+    c.integrator = read_statistics(d.sub("integrator"));
+    c.force_balance = read_solver(d.sub("force_balance"));
+    c.wall_seconds = d.number("wall_seconds");
+    c.timeseries_bytes = static_cast<std::uintmax_t>(d.integer("timeseries_bytes"));
+    c.trajectory_bytes = static_cast<std::uintmax_t>(d.integer("trajectory_bytes"));
+    c.complete = d.boolean("complete");
+    return c;
+  } catch (const json::exception& e) {
+    refuse(name, std::string("a field has the wrong type: ") + e.what());
+  }
+}
+
+void write_checkpoint_file(const std::filesystem::path& path, const Checkpoint& checkpoint) {
+  const std::string bytes = encode_checkpoint(checkpoint);
+  const std::filesystem::path tmp = path.string() + ".partial";
+  auto failed = [&](const std::string& what) {
+    const std::string reason = std::strerror(errno);
+    ::unlink(tmp.c_str());
+    throw Error("writing checkpoint " + path.string() + " failed: " + what + ": " + reason +
+                (errno == ENOSPC ? " (the disk is full)" : "") +
+                "; the previous checkpoint, if any, is unchanged");
+  };
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) failed("cannot create " + tmp.string());
+  std::size_t done = 0;
+  while (done < bytes.size()) {
+    const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      ::close(fd);
+      failed("write");
+    }
+    done += static_cast<std::size_t>(n);
+  }
+  // On disk before the rename: a power cut never leaves a renamed but empty file.
+  if (::fsync(fd) != 0) {
+    ::close(fd);
+    failed("fsync");
+  }
+  if (::close(fd) != 0) failed("close");
+  // The old checkpoint stays as .previous (a second name for the same file), and the rename
+  // replaces path atomically: at every instant path is a complete checkpoint or absent.
+  const std::string previous = path.string() + ".previous";
+  ::unlink(previous.c_str());
+  if (::link(path.c_str(), previous.c_str()) != 0 && errno != ENOENT) failed("link " + previous);
+  if (::rename(tmp.c_str(), path.c_str()) != 0) failed("rename");
+}
+
+Checkpoint read_checkpoint_file(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in)
+    throw InputError("cannot read checkpoint " + path.string() +
+                     ": no such file (or no "
+                     "permission); a run writes checkpoint.bin into its output directory");
+  std::ostringstream bytes;
+  bytes << in.rdbuf();
+  if (in.bad()) throw InputError("cannot read checkpoint " + path.string() + ": reading failed");
+  return decode_checkpoint(bytes.str(), path.string());
+}
+
+}  // namespace thicken
