@@ -10,6 +10,7 @@
 #include "sweep_command.hpp"
 #include "thicken/core/error.hpp"
 #include "thicken/core/version.hpp"
+#include "thicken/simulation/simulation.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"thicken: shear rheology of dense non-Brownian suspensions"};
@@ -31,6 +32,9 @@ int main(int argc, char** argv) {
     if (run->parsed()) return thicken::cli::run_command(run_args);
     if (sweep->parsed()) return thicken::cli::sweep_command(sweep_args);
     if (analyze->parsed()) return thicken::cli::analyze_command(analyze_args);
+  } catch (const thicken::RunFailure& e) {
+    std::cerr << "thicken: " << e.what() << '\n';
+    return 1;
   } catch (const thicken::InputError& e) {
     std::cerr << "thicken: error: " << e.what() << '\n';
     return 2;

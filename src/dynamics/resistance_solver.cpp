@@ -1,5 +1,7 @@
 #include "thicken/dynamics/resistance_solver.hpp"
 
+#include "thicken/core/number_text.hpp"
+
 #include <Eigen/Cholesky>
 #include <Eigen/CholmodSupport>
 #include <Eigen/SparseCholesky>
@@ -148,7 +150,7 @@ class ConjugateGradient final : public ResistanceSolver {
     while (r_.norm() > target) {
       if (++it > settings_.cg_max_iterations)
         throw Error("cg: no convergence to force_balance.cg_tolerance = " +
-                    std::to_string(settings_.cg_tolerance) + " in " +
+                    number_text(settings_.cg_tolerance) + " in " +
                     std::to_string(settings_.cg_max_iterations) + " iterations");
       multiply(p_, q_);
       const double alpha = rz / p_.dot(q_);

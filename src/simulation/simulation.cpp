@@ -267,17 +267,8 @@ class Run {
     y_ = system_.initial_state();
     integrator_ = make_integrator(system_, setup_.integrator, initial.time, y_);
     next_frame_ = strain0_;
-    const Observation first = system_.observe(initial.time, y_);
-    timeseries_.emplace(dir_ / "timeseries.csv", timeseries_columns(first));
-    record(first);
-    maybe_frame(initial.time, y_);
-    if (!setup_.output.contact_strains.empty() && setup_.output.contact_strains[0] <= 1e-9) {
-      write_contact_file(dir_ / "contacts_0.csv", strain0_, system_.contact_records(y_));
-      while (next_snapshot_ < setup_.output.contact_strains.size() &&
-             setup_.output.contact_strains[next_snapshot_] <= 1e-9)
-        ++next_snapshot_;
-    }
     next_checkpoint_ = setup_.output.checkpoint_interval;
+    fresh_ = true;
   }
 
   Run(const RunSetup& setup, const Checkpoint& c, const RunOptions& options)
@@ -315,8 +306,8 @@ class Run {
   }
 
   nlohmann::json execute() {
-    const std::string where = "at strain ";
     try {
+      if (fresh_) first_output();
       loop();
     } catch (const InputError&) {
       throw;
@@ -368,6 +359,23 @@ class Run {
       throw Error("writing " + (dir_ / "trajectory.xyz").string() +
                   " failed: " + std::strerror(errno));
     next_frame_ += interval;
+  }
+
+  // The row at strain 0 of a fresh run (a resumed run has it already).
+  void first_output() {
+    const double t = integrator_->time();
+    const Observation first = system_.observe(t, y_);
+    timeseries_.emplace(dir_ / "timeseries.csv", timeseries_columns(first));
+    record(first);
+    maybe_frame(t, y_);
+    if (!setup_.output.contact_strains.empty() && setup_.output.contact_strains[0] <= 1e-9) {
+      write_contact_file(dir_ / "contacts_0.csv", strain0_, system_.contact_records(y_));
+      while (next_snapshot_ < setup_.output.contact_strains.size() &&
+             setup_.output.contact_strains[next_snapshot_] <= 1e-9)
+        ++next_snapshot_;
+    }
+    good_t_ = t;
+    good_y_ = y_;
   }
 
   void loop() {
@@ -466,7 +474,7 @@ class Run {
     c.integrator = statistics();
     if (const auto* ls = system_.solver_statistics()) c.force_balance = solver_before_ + *ls;
     c.wall_seconds = wall_seconds();
-    c.timeseries_bytes = timeseries_->size();
+    c.timeseries_bytes = timeseries_ ? timeseries_->size() : 0;
     if (trajectory_.is_open()) {
       trajectory_.flush();
       c.trajectory_bytes = static_cast<std::uintmax_t>(trajectory_.tellp());
@@ -481,8 +489,9 @@ class Run {
 
   nlohmann::json fail(const std::exception& e) {
     const double strain = good_y_.empty() ? strain0_ : system_.strain(good_y_);
-    std::string message = std::string(e.what()) + " (near strain " + number_text(strain) +
-                          ", t = " + number_text(good_y_.empty() ? 0.0 : good_t_) + ")";
+    std::string message = "run failed after strain " + number_text(strain) +
+                          " (t = " + number_text(good_y_.empty() ? 0.0 : good_t_) +
+                          "): " + e.what();
     std::string checkpoint_note;
     if (!good_y_.empty()) {
       try {
@@ -491,11 +500,11 @@ class Run {
         if (system_.events().relayouts != good_relayouts_ || y.size() != system_.dimension())
           y = system_.new_layout(y);
         write_checkpoint(good_t_, y, false);
-        checkpoint_note = "a checkpoint of the last good state (strain " + number_text(strain) +
+        checkpoint_note = "A checkpoint of the last good state (strain " + number_text(strain) +
                           ") is in " + (dir_ / "checkpoint.bin").string() +
                           "; `thicken run --resume " + dir_.string() + "` continues from it";
       } catch (const std::exception& f) {
-        checkpoint_note = std::string("no checkpoint could be written: ") + f.what();
+        checkpoint_note = std::string("No checkpoint could be written: ") + f.what();
       }
     }
     failure_ = {{"error", e.what()},
@@ -507,7 +516,8 @@ class Run {
     } catch (const std::exception& f) {
       message += "; the summary could not be written either: " + std::string(f.what());
     }
-    throw RunFailure(message + ". What to try: " + advice_for(e) + ". " + checkpoint_note);
+    throw RunFailure(message + ".\n  What to try: " + advice_for(e) + ".\n  " + checkpoint_note +
+                     (checkpoint_note.empty() ? "" : "."));
   }
 
   nlohmann::json finish(RunStatus status) {
@@ -624,6 +634,7 @@ class Run {
   double good_t_ = 0.0;
   std::vector<double> good_y_;
   long good_relayouts_ = 0;
+  bool fresh_ = false;  // a new run, not a resumed one
   bool stopped_ = false;
   nlohmann::json failure_;
   long checkpoints_ = 0;

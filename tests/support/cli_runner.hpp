@@ -18,10 +18,12 @@ struct Result {
   std::string output;  // stdout and stderr
 };
 
-inline Result run_cli(const std::string& args) {
+// environment: assignments put before the command (e.g. "THICKEN_FAULT=nan_rhs@0.1").
+inline Result run_cli(const std::string& args, const std::string& environment = "") {
   const fs::path log =
       fs::temp_directory_path() / ("thicken_cli_" + std::to_string(::getpid()) + ".log");
-  const std::string cmd = std::string(THICKEN_CLI) + " " + args + " > " + log.string() + " 2>&1";
+  const std::string cmd = (environment.empty() ? "" : environment + " ") +
+                          std::string(THICKEN_CLI) + " " + args + " > " + log.string() + " 2>&1";
   const int status = std::system(cmd.c_str());
   std::ifstream in(log);
   std::stringstream ss;
