@@ -314,3 +314,29 @@ TEST(CliFailure, AnUnwritableOutputDirectoryIsReportedAsSuch) {
 }
 
 }  // namespace
+
+namespace {
+
+// Determinism: the same scene and seed give bit-identical outputs on the same build (the
+// wall-clock column and timings aside), so a resumed run can be compared with an uninterrupted
+// one at all.
+TEST(CliDeterminism, TheSameSceneAndSeedGiveIdenticalOutputs) {
+  const fs::path d = fresh_dir("determinism");
+  const fs::path scene = scene_in(d);
+  for (const char* out : {"a", "b"})
+    ASSERT_EQ(run_cli("run " + scene.string() + " -q --out " + (d / out).string()).exit_code, 0);
+  EXPECT_EQ(rows_without_wall_seconds(d / "a"), rows_without_wall_seconds(d / "b"));
+  EXPECT_EQ(comparable(summary_of(d / "a")), comparable(summary_of(d / "b")));
+  EXPECT_EQ(read(d / "a" / "final.xyz"), read(d / "b" / "final.xyz"));
+  // A different seed is a different run: the comparison can fail.
+  std::string other = kScene;
+  other.replace(other.find("seed = 3"), 8, "seed = 4");
+  std::ofstream(d / "other.toml") << other;
+  ASSERT_EQ(
+      run_cli("run " + (d / "other.toml").string() + " -q --out " + (d / "c").string()).exit_code,
+      0);
+  EXPECT_NE(rows_without_wall_seconds(d / "a"), rows_without_wall_seconds(d / "c"));
+  fs::remove_all(d);
+}
+
+}  // namespace
