@@ -195,6 +195,18 @@ int run_command(const RunArguments& args) {
               << out.string() << '\n';
     return 128 + static_cast<int>(stop_signal);
   }
+  if (summary["status"] == "jammed") {
+    const auto& j = summary["jammed"];
+    std::cerr << "thicken: shear-jammed at strain " << j["strain"].get<double>()
+              << ": in a time t = " << j["time_since_last_output"].get<double>()
+              << " the strain grew by only " << j["strain_since_last_output"].get<double>()
+              << " (eta_r > " << setup->output.jammed_viscosity
+              << ", run.jammed_viscosity). Under stress control the suspension has stopped "
+                 "flowing: it is past (frictional) jamming at this volume fraction and stress. "
+                 "Results so far are in "
+              << out.string() << '\n';
+    return 3;
+  }
   print_summary(summary, out);
   return 0;
 }

@@ -562,7 +562,7 @@ void parse_run(const TableReader& top, RunSetup& setup) {
   const TableReader t = top.required_table(
       "run",
       {"strain", "output_interval", "average_from", "average_to", "trajectory_interval",
-       "contact_strains", "checkpoint_interval", "max_overlap"},
+       "contact_strains", "checkpoint_interval", "max_overlap", "jammed_viscosity"},
       "a table [run] with strain");
   const double strain = t.get<double>("strain", number(above(0.0)));
   setup.strain = strain;
@@ -586,6 +586,8 @@ void parse_run(const TableReader& top, RunSetup& setup) {
       t.get<double>("checkpoint_interval", number(above(0.0)), defaults.checkpoint_interval);
   setup.output.max_overlap =
       t.get<double>("max_overlap", number(open(0.0, 2.0)), defaults.max_overlap);
+  setup.output.jammed_viscosity =
+      t.get<double>("jammed_viscosity", number(above(1.0)), defaults.jammed_viscosity);
   std::sort(setup.output.contact_strains.begin(), setup.output.contact_strains.end());
 }
 
@@ -708,7 +710,8 @@ nlohmann::json to_json(const RunSetup& setup) {
         {"trajectory_interval", setup.output.trajectory_interval},
         {"contact_strains", setup.output.contact_strains},
         {"checkpoint_interval", setup.output.checkpoint_interval},
-        {"max_overlap", setup.output.max_overlap}}},
+        {"max_overlap", setup.output.max_overlap},
+        {"jammed_viscosity", setup.output.jammed_viscosity}}},
   };
 }
 

@@ -315,6 +315,7 @@ class Run {
       return fail(e);
     }
     if (stopped_) return finish(RunStatus::stopped);
+    if (jammed_) return finish(RunStatus::jammed);
     return finish(RunStatus::complete);
   }
 
@@ -426,8 +427,31 @@ class Run {
         stopped_ = true;
         return;
       }
+      if (k_ <= outputs_ && is_jammed(s_prev, t_prev)) {
+        write_checkpoint(good_t_, good_y_, false);
+        jammed_ = true;
+        return;
+      }
     }
     write_checkpoint(t_last_output_, y_, true);
+  }
+
+  // Stress control only: sigma* dt / (eta0 d strain) since the last output beyond the bound,
+  // before the next output is reached (sigma0 / eta0 = 1 in code units).
+  bool is_jammed(double strain, double t) {
+    const auto* stress = std::get_if<StressControl>(&setup_.scene.control);
+    if (!stress) return false;
+    const double elapsed = t - t_last_output_;
+    const double sheared = strain - output_strain(k_ - 1);
+    if (stress->shear_stress * elapsed < setup_.output.jammed_viscosity * setup_.output.interval)
+      return false;
+    jam_ = {{"strain", strain},
+            {"time", t},
+            {"strain_since_last_output", sheared},
+            {"time_since_last_output", elapsed},
+            {"eta_r_at_least", sheared > 0.0 ? stress->shear_stress * elapsed / sheared
+                                             : std::numeric_limits<double>::infinity()}};
+    return true;
   }
 
   void output(double t_k) {
@@ -529,6 +553,7 @@ class Run {
     nlohmann::json summary;
     summary["status"] = std::string(run_status_name(status));
     if (status == RunStatus::failed) summary["failure"] = failure_;
+    if (status == RunStatus::jammed) summary["jammed"] = jam_;
     summary["version"] = std::string(version());
     summary["scene"] = to_json(setup_);
     summary["initial_configuration"] = initial_report_;
@@ -636,6 +661,8 @@ class Run {
   long good_relayouts_ = 0;
   bool fresh_ = false;  // a new run, not a resumed one
   bool stopped_ = false;
+  bool jammed_ = false;
+  nlohmann::json jam_;
   nlohmann::json failure_;
   long checkpoints_ = 0;
   double checkpoint_seconds_ = 0.0;
@@ -652,6 +679,8 @@ std::string_view run_status_name(RunStatus status) {
       return "stopped";
     case RunStatus::failed:
       return "failed";
+    case RunStatus::jammed:
+      return "jammed";
   }
   return "?";
 }

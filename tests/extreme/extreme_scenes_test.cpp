@@ -109,3 +109,31 @@ TEST(ExtremeScenes, TwoSpheresTouchingExactlyAtThePeriodicBoundary) {
 
 }  // namespace
 }  // namespace thicken
+
+namespace thicken {
+namespace {
+
+TEST(ExtremeScenes, AContactStartingExactlyAtTheCriticalLoadSwitchesOffOnceAndCleanly) {
+  // Two spheres side by side along the vorticity axis, pressed to F_n = F* exactly: the shear
+  // neither moves nor rolls them relative to each other, so only the contact relaxes. The contact
+  // starts frictional (F_n >= F*) and must switch off once, at once, and never chatter.
+  const double kn = 1024.0;  // and an overlap of 1/1024: F_n = F* with no rounding
+  Configuration c{Particles{}, LeesEdwardsBox(12.0), 0.0, 0.0};
+  c.particles.add(Vec3(6.0, 5.0, 6.0), 1.0, Species::small);
+  c.particles.add(Vec3(6.0, 7.0 - 1.0 / kn, 6.0), 1.0, Species::small);  // overlap F* / k_n
+  Scene s;
+  s.control = RateControl{1.0};
+  s.terms = {StokesDragParams{}, ContactSpringParams{kn}, FrictionParams{1.0}};
+  SuspensionDynamics system(c, s, NeighbourSettings{1.0});
+  EXPECT_EQ(system.contact_records(system.initial_state())[0].state, FrictionState::sticking);
+  IntegratorSettings settings;
+  const auto integrator = make_integrator(system, settings, 0.0, system.initial_state());
+  ASSERT_NO_THROW(integrator->advance_to(1.0));
+  EXPECT_EQ(system.events().friction_off, 1);
+  EXPECT_EQ(system.events().friction_on, 0);
+  const auto records = system.contact_records(integrator->state());
+  for (const auto& r : records) EXPECT_EQ(r.state, FrictionState::frictionless);
+}
+
+}  // namespace
+}  // namespace thicken

@@ -17,6 +17,10 @@ struct OutputSettings {
   // Largest overlap of two surfaces allowed, in a (the small radius), in (0, 2): beyond it the
   // contact springs are too soft for the load and the run stops with an explanation.
   double max_overlap = 0.5;
+  // Under stress control: the run stops as shear-jammed (status "jammed") when the strain takes
+  // longer to advance by one output interval than a fluid of this relative viscosity would;
+  // > 1.
+  double jammed_viscosity = 1e5;
 };
 
 }  // namespace thicken

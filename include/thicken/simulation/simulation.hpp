@@ -33,8 +33,10 @@ using ProgressCallback = std::function<void(const Progress&)>;
 Configuration make_initial_configuration(const RunSetup& setup, nlohmann::json* report = nullptr);
 
 // How a run ended (summary.json "status"): sheared by its whole strain, stopped on request
-// (a signal) with a checkpoint to resume from, or failed with a checkpoint of its last good state.
-enum class RunStatus { complete, stopped, failed };
+// (a signal) with a checkpoint to resume from, failed with a checkpoint of its last good state, or
+// shear-jammed (stress control: the strain stopped advancing, [run] jammed_viscosity).
+// Under stress control a suspension past frictional jamming stops flowing: status "jammed".
+enum class RunStatus { complete, stopped, failed, jammed };
 std::string_view run_status_name(RunStatus status);
 
 struct RunOptions {
