@@ -201,9 +201,11 @@ void SuspensionDynamics::component_scales(std::span<double> scale) const {
   for (std::size_t i = 0; i < particles_.size(); ++i)
     for (int k = 0; k < 3; ++k) scale[3 * i + k] = particles_.radius[i];
   scale[strain_index()] = 1.0;
-  // A spring is accurate relative to its length at the Coulomb limit of the critical load.
+  // A spring is accurate relative to (a multiple of) its length at the Coulomb limit of the
+  // critical load.
   if (friction_) {
-    const double spring_scale = std::max(friction_->coulomb_limit(friction_->critical_load()),
+    const double spring_scale = spring_scale_ *
+                                std::max(friction_->coulomb_limit(friction_->critical_load()),
                                          friction_->params().mu * friction_->critical_load()) /
                                 friction_->tangential_stiffness();
     for (std::size_t k = spring_offset(); k < dimension(); ++k) scale[k] = spring_scale;

@@ -138,6 +138,7 @@ void CvodeIntegrator::create(double t0, double first_step) {
   if (settings_.max_step > 0.0)
     check(CVodeSetMaxStep(h_->mem, settings_.max_step), "CVodeSetMaxStep");
   if (first_step > 0.0) check(CVodeSetInitStep(h_->mem, first_step), "CVodeSetInitStep");
+  check(CVodeSetNonlinConvCoef(h_->mem, settings_.nonlinear_convergence), "CVodeSetNonlinConvCoef");
 
   if (bdf) {
     // Newton iteration (CVODE's default nonlinear solver) with matrix-free GMRES: J v by

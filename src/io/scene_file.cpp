@@ -520,8 +520,9 @@ NeighbourSettings parse_neighbours(const TableReader& top) {
 }
 
 IntegratorSettings parse_integrator(const TableReader& top) {
-  const auto t = top.table("integrator", {"method", "rtol", "atol", "max_steps", "max_order",
-                                          "max_step", "restart", "disp_max"});
+  const auto t =
+      top.table("integrator", {"method", "rtol", "atol", "max_steps", "max_order", "max_step",
+                               "restart", "disp_max", "spring_scale", "nonlinear_convergence"});
   IntegratorSettings s;
   if (!t) return s;
   s.method = get_choice(*t, "method", method_names, s.method);
@@ -538,6 +539,9 @@ IntegratorSettings parse_integrator(const TableReader& top) {
   s.max_step = t->get<double>("max_step", number(at_least(0.0)), s.max_step);
   s.restart = get_choice(*t, "restart", restart_names, s.restart);
   s.disp_max = t->get<double>("disp_max", number(open(0.0, 1.0)), s.disp_max);
+  s.spring_scale = t->get<double>("spring_scale", number(above(0.0)), s.spring_scale);
+  s.nonlinear_convergence = t->get<double>("nonlinear_convergence", number(open_closed(0.0, 1.0)),
+                                           s.nonlinear_convergence);
   return s;
 }
 
@@ -697,7 +701,9 @@ nlohmann::json to_json(const RunSetup& setup) {
         {"max_order", integrator.max_order},
         {"max_step", integrator.max_step},
         {"restart", std::string(name_of(restart_names, integrator.restart))},
-        {"disp_max", integrator.disp_max}}},
+        {"disp_max", integrator.disp_max},
+        {"spring_scale", integrator.spring_scale},
+        {"nonlinear_convergence", integrator.nonlinear_convergence}}},
       {"force_balance",
        {{"solver", std::string(linear_solver_name(setup.force_balance.solver))},
         {"cg_tolerance", setup.force_balance.cg_tolerance},

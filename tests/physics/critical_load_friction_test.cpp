@@ -71,6 +71,9 @@ TEST(CriticalLoad, FrictionSwitchesOffWhenTheLoadFallsBelowFStarAndTheSpringIsZe
   const double f0 = 0.5, fn0 = 2.0;
   SuspensionDynamics system(pair_along_x(fn0 / kn), RateControl{0.0}, squeeze_terms(f0),
                             NeighbourSettings{0.5}, {}, FrictionParams{}, kn);
+  // Springs held to their Coulomb length (not the default 10 times it), like the positions: the
+  // crossing time is checked to 10 rtol.
+  system.set_spring_scale(1.0);
   std::vector<double> y = system.initial_state();
   ASSERT_EQ(system.root_count(), 2u);
   // Give the live spring a tangential stretch, which the switch must zero.

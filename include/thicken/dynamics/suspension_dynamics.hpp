@@ -28,6 +28,7 @@
 #include "thicken/dynamics/observation.hpp"
 #include "thicken/dynamics/resistance_matrix.hpp"
 #include "thicken/dynamics/resistance_solver.hpp"
+#include "thicken/integrate/integrator_settings.hpp"
 #include "thicken/integrate/ode_system.hpp"
 #include "thicken/neighbours/neighbour_list.hpp"
 #include "thicken/scene/configuration.hpp"
@@ -55,6 +56,8 @@ class SuspensionDynamics final : public OdeSystem {
   std::size_t dimension() const override { return spring_offset() + 3 * slots_.size(); }
   void rhs(double t, std::span<const double> y, std::span<double> ydot) override;
   void component_scales(std::span<double> scale) const override;
+  // A spring's natural size in the error test, in units of mu F* / k_t (IntegratorSettings).
+  void set_spring_scale(double factor) { spring_scale_ = factor; }
   // The fixed-step baseline's rule (LF-DEM's): dt = displacement / (the largest non-affine speed,
   // translational or a_i |Omega_i - Omega_inf|), and dt <= displacement / gamma_dot; lengths in a.
   double largest_step(std::span<const double> y, std::span<const double> ydot,
@@ -157,6 +160,7 @@ class SuspensionDynamics final : public OdeSystem {
   Mat3 friction_virial_ = Mat3::Zero();
   long neighbour_builds_before_ = 0;  // by the dynamics a restored snapshot came from
   double nan_from_strain_ = std::numeric_limits<double>::infinity();
+  double spring_scale_ = IntegratorSettings{}.spring_scale;
 
   // Scratch of one evaluation, reused: no allocation per right-hand side once sized.
   Contributions contributions_;

@@ -43,6 +43,14 @@ struct IntegratorSettings {
   // Fixed-step methods only: the largest displacement per step, in particle radii (LF-DEM's
   // disp_max), > 0.
   double disp_max = 1e-3;
+  // Natural size of a tangential spring in the error test, in units of its Coulomb length
+  // mu F* / k_t, > 0. At 1 a spring is held 5000 times tighter than a position (2e-8 a against
+  // 1e-4 a at the paper's k_t) and the springs set nearly every step; 10 halves the steps at the
+  // same accuracy (docs/performance.md, "Why CVODE takes many steps").
+  double spring_scale = 10.0;
+  // CVODE's Newton (or fixed-point) convergence coefficient (CVodeSetNonlinConvCoef; CVODE's own
+  // default 0.1), in (0, 1]: 0.3 saves 17 % of the right-hand sides at no loss of accuracy.
+  double nonlinear_convergence = 0.3;
 };
 
 }  // namespace thicken

@@ -66,7 +66,10 @@ struct FrictionParams {
   double critical_load = 1.0;         // F*, in F* (the force unit), > 0
   double tangential_stiffness = 0.0;  // k_t in F*/a; 0 means 0.5 k_n
   CoulombBound bound = CoulombBound::normal_load;
-  double hysteresis = 1e-6;  // friction switches off below F* (1 - hysteresis), in [0, 0.1)
+  // Friction switches off below F* (1 - hysteresis), in [0, 0.1). 1 % of F* stops the on-off
+  // cycling of a contact whose load hovers at F* (the steady state is unchanged within its
+  // errors, and a third of the work goes: docs/performance.md).
+  double hysteresis = 1e-2;
 };
 
 using TermParams =
