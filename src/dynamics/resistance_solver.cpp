@@ -127,16 +127,27 @@ class ConjugateGradient final : public ResistanceSolver {
   void forget_history() override { last_.clear(); }
 
   void solve(const Eigen::VectorXd& b, Eigen::VectorXd& x, int slot) override {
+    iterate(b, x, slot, settings_.cg_tolerance);
+    last_[slot] = x;
+  }
+
+  void solve_probe(const Eigen::VectorXd& b, Eigen::VectorXd& x, int slot) override {
+    iterate(b, x, slot, settings_.cg_probe_tolerance);
+  }
+
+ private:
+  // CG from slot's last solution (or the preconditioned right-hand side) to the tolerance.
+  void iterate(const Eigen::VectorXd& b, Eigen::VectorXd& x, int slot, double tolerance) {
     const auto t0 = Clock::now();
     const auto n = b.size();
     if (static_cast<std::size_t>(slot) >= last_.size()) last_.resize(slot + 1);
-    Eigen::VectorXd& guess = last_[slot];
-    if (guess.size() != n) precondition(b, guess);  // a first guess as good as the diagonal allows
-    x = guess;
+    if (last_[slot].size() == n)
+      x = last_[slot];
+    else
+      precondition(b, x);  // a first guess as good as the diagonal allows
     const double b_norm = b.norm();
     if (b_norm == 0.0) {
       x.setZero();
-      guess = x;
       ++stats_.solves;
       return;
     }
@@ -146,11 +157,12 @@ class ConjugateGradient final : public ResistanceSolver {
     p_ = z_;
     double rz = r_.dot(z_);
     int it = 0;
-    const double target = settings_.cg_tolerance * b_norm;
+    const double target = tolerance * b_norm;
     while (r_.norm() > target) {
       if (++it > settings_.cg_max_iterations)
-        throw Error("cg: no convergence to force_balance.cg_tolerance = " +
-                    number_text(settings_.cg_tolerance) + " in " +
+        throw Error(std::string("cg: no convergence to force_balance.") +
+                    (tolerance == settings_.cg_tolerance ? "cg_tolerance" : "cg_probe_tolerance") +
+                    " = " + number_text(tolerance) + " in " +
                     std::to_string(settings_.cg_max_iterations) + " iterations");
       multiply(p_, q_);
       const double alpha = rz / p_.dot(q_);
@@ -163,7 +175,6 @@ class ConjugateGradient final : public ResistanceSolver {
     }
     stats_.cg_iterations += it;
     ++stats_.solves;
-    guess = x;
     stats_.solve_seconds += seconds_since(t0);
   }
 

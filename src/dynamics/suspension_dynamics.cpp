@@ -294,12 +294,12 @@ void SuspensionDynamics::solve_hydrodynamic() {
   timer.emplace(time_.solve);
   if (!is_stress_controlled()) {
     forcing_contact_.noalias() += shear_rate_ * forcing_strain_;
-    solver_->solve(forcing_contact_, velocity_, 0);
+    solve(forcing_contact_, velocity_, 0);
     return;
   }
   // Stress control (M8): U = gamma_dot (U_inf + dU_E) + dU_C, sigma_xz = gamma_dot S_H + S_C.
-  solver_->solve(forcing_strain_, velocity_strain_, 0);
-  solver_->solve(forcing_contact_, velocity_contact_, 1);
+  solve(forcing_strain_, velocity_strain_, 0);
+  solve(forcing_contact_, velocity_contact_, 1);
   const double volume = box_.volume();
   double contact_xz = 0.0;
   for (std::size_t k = 0; k < pair_terms_.size(); ++k) {
@@ -354,6 +354,15 @@ void SuspensionDynamics::rhs(double, std::span<const double> y, std::span<double
   write_rates(y, ydot);
   if (strain(y) >= nan_from_strain_) ydot[0] = std::numeric_limits<double>::quiet_NaN();
   require_finite(ydot, particles_.size(), "the right-hand side (a velocity or rate)", strain(y));
+}
+
+void SuspensionDynamics::jacobian_rhs(double t, std::span<const double> y, std::span<double> ydot) {
+  struct Probing {
+    bool& flag;
+    explicit Probing(bool& f) : flag(f) { flag = true; }
+    ~Probing() { flag = false; }
+  } probing(probing_);
+  rhs(t, y, ydot);
 }
 
 void SuspensionDynamics::write_rates(std::span<const double> y, std::span<double> ydot) {

@@ -79,6 +79,18 @@ struct CvodeCallbacks {
       return -1;
     }
   }
+  static int jacobian_rhs(double t, N_Vector y, N_Vector ydot, void* data) {
+    auto* self = static_cast<CvodeIntegrator*>(data);
+    try {
+      self->system_.jacobian_rhs(t, view(y), view(ydot));
+      return 0;
+    } catch (const RecoverableError&) {
+      return 1;  // CVODE retries the difference quotient with a smaller increment
+    } catch (...) {
+      self->h_->pending = std::current_exception();
+      return -1;
+    }
+  }
   static int weights(N_Vector y, N_Vector w, void* data) {
     auto* self = static_cast<CvodeIntegrator*>(data);
     const auto yv = view(y);
@@ -145,6 +157,7 @@ void CvodeIntegrator::create(double t0, double first_step) {
     // difference quotients of f, one right-hand side per Krylov iteration.
     h_->ls = check_ptr(SUNLinSol_SPGMR(h_->y, SUN_PREC_NONE, 0, h_->ctx), "SUNLinSol_SPGMR");
     check(CVodeSetLinearSolver(h_->mem, h_->ls, nullptr), "CVodeSetLinearSolver");
+    check(CVodeSetJacTimesRhsFn(h_->mem, &CvodeCallbacks::jacobian_rhs), "CVodeSetJacTimesRhsFn");
   } else {
     // Adams for non-stiff problems: fixed-point (functional) iteration, no linear solve.
     h_->nls = check_ptr(SUNNonlinSol_FixedPoint(h_->y, 0, h_->ctx), "SUNNonlinSol_FixedPoint");

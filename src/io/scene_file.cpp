@@ -546,11 +546,14 @@ IntegratorSettings parse_integrator(const TableReader& top) {
 }
 
 ForceBalanceSettings parse_force_balance(const TableReader& top) {
-  const auto t = top.table("force_balance", {"solver", "cg_tolerance", "cg_max_iterations"});
+  const auto t = top.table("force_balance",
+                           {"solver", "cg_tolerance", "cg_probe_tolerance", "cg_max_iterations"});
   ForceBalanceSettings s;
+  s.cg_probe_tolerance = 0.0;  // not given: parse_scene derives it from rtol
   if (!t) return s;
   s.solver = get_choice(*t, "solver", linear_solver_names, s.solver);
   s.cg_tolerance = t->get<double>("cg_tolerance", number(open(0.0, 1.0)), s.cg_tolerance);
+  s.cg_probe_tolerance = t->get<double>("cg_probe_tolerance", number(open(0.0, 1.0)), 0.0);
   s.cg_max_iterations = t->get<int>("cg_max_iterations", integer(at_least(1)), s.cg_max_iterations);
   return s;
 }
@@ -665,6 +668,10 @@ RunSetup parse_scene(std::string_view text, std::string_view origin,
   setup.neighbours = parse_neighbours(top);
   setup.integrator = parse_integrator(top);
   setup.force_balance = parse_force_balance(top);
+  // Probes need a solve error well below rtol, not below cg_tolerance (docs/performance.md).
+  if (setup.force_balance.cg_probe_tolerance == 0.0)
+    setup.force_balance.cg_probe_tolerance =
+        std::max(setup.force_balance.cg_tolerance, 0.01 * setup.integrator.rtol);
   parse_run(top, setup);
   setup.source_text = std::string(text);
   setup.source_origin = std::string(origin);
@@ -707,6 +714,7 @@ nlohmann::json to_json(const RunSetup& setup) {
       {"force_balance",
        {{"solver", std::string(linear_solver_name(setup.force_balance.solver))},
         {"cg_tolerance", setup.force_balance.cg_tolerance},
+        {"cg_probe_tolerance", setup.force_balance.cg_probe_tolerance},
         {"cg_max_iterations", setup.force_balance.cg_max_iterations}}},
       {"run",
        {{"strain", setup.strain},

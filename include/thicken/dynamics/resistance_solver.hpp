@@ -19,7 +19,12 @@ enum class LinearSolverKind { ldlt, cholmod, cg };
 
 struct ForceBalanceSettings {
   LinearSolverKind solver = LinearSolverKind::cg;  // fastest measured (docs/performance.md)
-  double cg_tolerance = 1e-8;     // relative residual |R x - b| / |b| at which CG stops, in (0, 1)
+  double cg_tolerance = 1e-8;  // relative residual |R x - b| / |b| at which CG stops, in (0, 1)
+  // The same for the solves of CVODE's Jacobian-vector difference quotients (probes), which need
+  // less: a probe perturbs the state by about one error-test tolerance, so a solve error well
+  // below rtol keeps J v accurate. In (0, 1). Scene files default it to
+  // max(cg_tolerance, 0.01 rtol) (io/scene_file); here it equals cg_tolerance.
+  double cg_probe_tolerance = 1e-8;
   int cg_max_iterations = 10000;  // >= 1
 };
 
@@ -47,6 +52,12 @@ class ResistanceSolver {
   // solves depend only on their own matrix and right-hand side: a run restored from a checkpoint
   // then repeats the original to round-off.
   virtual void forget_history() {}
+  // A solve for a Jacobian probe: like solve(), but an iterative solver starts from slot's last
+  // solution without replacing it (the probes must not disturb the main solves) and stops at the
+  // looser cg_probe_tolerance. Direct solvers solve exactly, as always.
+  virtual void solve_probe(const Eigen::VectorXd& b, Eigen::VectorXd& x, int slot = 0) {
+    solve(b, x, slot);
+  }
   const ResistanceSolverStatistics& statistics() const { return stats_; }
 
  protected:

@@ -55,6 +55,9 @@ class SuspensionDynamics final : public OdeSystem {
 
   std::size_t dimension() const override { return spring_offset() + 3 * slots_.size(); }
   void rhs(double t, std::span<const double> y, std::span<double> ydot) override;
+  // rhs with the force balance solved to force_balance.cg_probe_tolerance from the last main
+  // solutions (which it leaves alone): CVODE's Jacobian probes.
+  void jacobian_rhs(double t, std::span<const double> y, std::span<double> ydot) override;
   void component_scales(std::span<double> scale) const override;
   // A spring's natural size in the error test, in units of mu F* / k_t (IntegratorSettings).
   void set_spring_scale(double factor) { spring_scale_ = factor; }
@@ -120,6 +123,12 @@ class SuspensionDynamics final : public OdeSystem {
   void evaluate(std::span<const double> y, bool want_stress);
   void write_rates(std::span<const double> y, std::span<double> ydot);
   void solve_hydrodynamic();
+  void solve(const Eigen::VectorXd& b, Eigen::VectorXd& x, int slot) {
+    if (probing_)
+      solver_->solve_probe(b, x, slot);
+    else
+      solver_->solve(b, x, slot);
+  }
   Mat3 stresslet_sum(std::size_t term, const Eigen::VectorXd& velocity, const Mat3& e) const;
   std::size_t spring_offset() const { return 3 * particles_.size() + 1; }
   Vec3 spring(std::span<const double> y, std::size_t slot) const {
@@ -161,6 +170,7 @@ class SuspensionDynamics final : public OdeSystem {
   long neighbour_builds_before_ = 0;  // by the dynamics a restored snapshot came from
   double nan_from_strain_ = std::numeric_limits<double>::infinity();
   double spring_scale_ = IntegratorSettings{}.spring_scale;
+  bool probing_ = false;  // inside jacobian_rhs
 
   // Scratch of one evaluation, reused: no allocation per right-hand side once sized.
   Contributions contributions_;

@@ -21,6 +21,13 @@ class OdeSystem {
   // (changed only in on_roots), never on the history of calls. May throw.
   virtual void rhs(double t, std::span<const double> y, std::span<double> ydot) = 0;
 
+  // f for the Jacobian-vector difference quotients of implicit methods (CVODE's probes of f
+  // near y): may be less accurate than rhs (a looser inner solve), and must not change what
+  // later rhs calls return. Default: rhs.
+  virtual void jacobian_rhs(double t, std::span<const double> y, std::span<double> ydot) {
+    rhs(t, y, ydot);
+  }
+
   // Natural size of each component, used instead of |y_i| in the relative error test
   // (IntegratorSettings::rtol). Default: 0 for all, meaning "use |y_i|" (CVODE's usual test).
   virtual void component_scales(std::span<double> scale) const;

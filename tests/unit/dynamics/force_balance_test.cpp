@@ -99,6 +99,36 @@ TEST(ForceBalance, LinearSolversAgreeWithADenseSolve) {
   }
 }
 
+TEST(ForceBalance, ProbeSolvesMeetTheirLooserToleranceAndLeaveTheMainSolvesAlone) {
+  const Configuration c = dense_configuration(150, 0.5, 5);
+  const ResistanceMatrix m = assemble(c, 0.2);
+  const Eigen::MatrixXd d = dense(m);
+  const Eigen::VectorXd b = Eigen::VectorXd::Random(d.rows());
+  ForceBalanceSettings s;
+  s.solver = LinearSolverKind::cg;
+  s.cg_probe_tolerance = 1e-4;
+  auto with_probes = make_resistance_solver(s);
+  auto without = make_resistance_solver(s);
+  with_probes->factorize(m);
+  without->factorize(m);
+  Eigen::VectorXd x, y, probe;
+  with_probes->solve(b, x);
+  without->solve(b, y);
+  // A probe of a nearby right-hand side: to its tolerance, from the main solution.
+  const Eigen::VectorXd near = b + 1e-3 * Eigen::VectorXd::Random(d.rows());
+  const long before = with_probes->statistics().cg_iterations;
+  with_probes->solve_probe(near, probe);
+  EXPECT_LE((d * probe - near).norm(), 1e-4 * near.norm());
+  EXPECT_GT((d * probe - near).norm(), 1e-9 * near.norm())
+      << "a probe solved to the main tolerance";
+  EXPECT_LT(with_probes->statistics().cg_iterations - before, 40);
+  // The next main solves are bit for bit those of a solver that saw no probe.
+  const Eigen::VectorXd next = b + 1e-2 * Eigen::VectorXd::Ones(d.rows());
+  with_probes->solve(next, x);
+  without->solve(next, y);
+  EXPECT_EQ(x, y);
+}
+
 Scene lubricated_scene(const Control& control) {
   Scene scene;
   scene.control = control;
