@@ -66,11 +66,18 @@ Configuration read_configuration_file(const std::filesystem::path& path) {
   if (!in)
     throw InputError("particles.file", "\"" + path.string() + "\"",
                      "a readable configuration file");
-  const std::string where = path.string() + ":";
+  std::ostringstream text;
+  text << in.rdbuf();
+  return parse_configuration(text.str(), path.string());
+}
+
+Configuration parse_configuration(std::string_view text, std::string_view origin) {
+  const std::string where = std::string(origin) + ":";
   auto fail = [&](std::size_t line, const std::string& what) -> InputError {
     return InputError(where + std::to_string(line) + ": " + what);
   };
   std::vector<std::string> lines;
+  std::istringstream in{std::string(text)};
   for (std::string s; std::getline(in, s);) lines.push_back(s);
 
   // Find the last frame: frames are "N", comment, N lines.

@@ -23,6 +23,15 @@ std::string mean_and_sem(const nlohmann::json& summary, const std::string& key) 
   return cell(summary[key]["mean"]) + "," + cell(summary[key]["sem"]);
 }
 
+// The whole file, or an InputError naming it.
+std::string file_text(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError("cannot read " + path.string() + ": no such file or not readable");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
 }  // namespace
 
 const std::vector<std::string>& flow_curve_observables() {
@@ -68,8 +77,11 @@ int CsvTable::column(const std::string& name) const {
 }
 
 CsvTable read_csv(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError("cannot read " + path.string() + ": no such file or not readable");
+  return parse_csv(file_text(path), path);
+}
+
+CsvTable parse_csv(std::string_view text, const std::filesystem::path& path) {
+  std::istringstream in{std::string(text)};
   CsvTable t;
   std::string line;
   int number = 0;
@@ -117,7 +129,12 @@ double csv_number(const CsvTable& t, const std::filesystem::path& path, std::siz
 }
 
 std::vector<FlowCurvePoint> read_flow_curve(const std::filesystem::path& path) {
-  const CsvTable t = read_csv(path);
+  return parse_flow_curve(file_text(path), path);
+}
+
+std::vector<FlowCurvePoint> parse_flow_curve(std::string_view text,
+                                             const std::filesystem::path& path) {
+  const CsvTable t = parse_csv(text, path);
   auto required = [&](const char* name) {
     const int c = t.column(name);
     if (c < 0)

@@ -110,7 +110,10 @@ void add_product(SweepPlan& plan, const std::vector<Variable>& vars, const toml:
 }  // namespace
 
 SweepPlan read_sweep_file(const std::filesystem::path& path) {
-  const std::string text = read_text(path, "sweep file");
+  return parse_sweep(read_text(path, "sweep file"), path);
+}
+
+SweepPlan parse_sweep(std::string_view text, const std::filesystem::path& path) {
   toml::table root;
   try {
     root = toml::parse(text, path.string());

@@ -7,6 +7,7 @@
 // a written configuration continues from the same state.
 #include <filesystem>
 #include <iosfwd>
+#include <string_view>
 
 #include "thicken/scene/configuration.hpp"
 
@@ -18,5 +19,7 @@ void write_configuration_file(const std::filesystem::path& path, const Configura
 // Reads the last frame of an extended XYZ file written by write_xyz_frame. Malformed input is an
 // InputError naming the file, the line and what was expected.
 Configuration read_configuration_file(const std::filesystem::path& path);
+// The same from the file's text; origin names the source in error messages (e.g. its path).
+Configuration parse_configuration(std::string_view text, std::string_view origin);
 
 }  // namespace thicken

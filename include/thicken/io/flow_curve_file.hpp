@@ -6,6 +6,7 @@
 // 0) and wall_seconds. Empty cells are quantities a run did not measure.
 #include <filesystem>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -29,6 +30,9 @@ void write_flow_curve(const std::filesystem::path& path, const std::vector<FlowC
 // and f_ij are optional (0 when absent). Malformed input is an InputError naming the file, line
 // and column.
 std::vector<FlowCurvePoint> read_flow_curve(const std::filesystem::path& path);
+// The same from the file's text; path names it in error messages.
+std::vector<FlowCurvePoint> parse_flow_curve(std::string_view text,
+                                             const std::filesystem::path& path);
 
 // A CSV file as a header and rows of cells, for the readers above and of experimental curves.
 struct CsvTable {
@@ -39,6 +43,7 @@ struct CsvTable {
   int column(const std::string& name) const;
 };
 CsvTable read_csv(const std::filesystem::path& path);
+CsvTable parse_csv(std::string_view text, const std::filesystem::path& path);
 // The number in cell (row, column); an InputError naming file, line and column if it is not one.
 // An empty cell reads as NaN when empty_allowed.
 double csv_number(const CsvTable& t, const std::filesystem::path& path, std::size_t row, int column,

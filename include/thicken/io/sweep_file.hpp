@@ -16,6 +16,7 @@
 // "stress10_xi0.2". Every run's scene is validated before any run starts.
 #include <filesystem>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace thicken {
@@ -43,5 +44,8 @@ struct SweepPlan {
 };
 
 SweepPlan read_sweep_file(const std::filesystem::path& path);
+// The same from the sweep file's text: path names it in error messages, and base and directory
+// are relative to its directory (the base scene is still read from disk).
+SweepPlan parse_sweep(std::string_view text, const std::filesystem::path& path);
 
 }  // namespace thicken
