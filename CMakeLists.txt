@@ -12,12 +12,42 @@ endif()
 option(THICKEN_BUILD_TESTS "Build the test suite" ON)
 option(THICKEN_BUILD_BENCH "Build the benchmarks in bench/" ON)
 option(THICKEN_WERROR "Treat warnings in the project's own code as errors" ON)
+option(THICKEN_SANITIZE "Build everything with AddressSanitizer and UBSan (scripts/sanitize.sh)" OFF)
+option(THICKEN_FUZZ "Build the libFuzzer targets in fuzz/ (clang only, scripts/fuzz.sh)" OFF)
+
+# Instrumented builds (docs/reliability.md). Every target is instrumented, so the CLI tests run
+# the sanitized `thicken`; -fno-sanitize-recover makes undefined behaviour fail the test, and
+# libstdc++'s assertions catch an out-of-range operator[] or front() of an empty container.
+if(THICKEN_SANITIZE OR THICKEN_FUZZ)
+  set(THICKEN_SANITIZER_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=all
+                              -fno-omit-frame-pointer)
+  add_compile_options(${THICKEN_SANITIZER_FLAGS})
+  add_compile_definitions(_GLIBCXX_ASSERTIONS)
+  add_link_options(${THICKEN_SANITIZER_FLAGS})
+endif()
+if(THICKEN_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "THICKEN_FUZZ needs clang++ (libFuzzer): -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  # Coverage feedback for libFuzzer in the library too; the targets link -fsanitize=fuzzer.
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
 
 # Every dependency comes from a Debian package (scripts/setup.sh installs them).
 find_package(SUNDIALS 6.4 REQUIRED COMPONENTS cvode)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nanoflann REQUIRED)
 find_package(tomlplusplus REQUIRED)
+# toml++ as the project uses it: Debian's shared library, or in an instrumented build its headers
+# alone (TOML_HEADER_ONLY), so that its parser is instrumented too.
+add_library(thicken_toml INTERFACE)
+if(THICKEN_SANITIZE OR THICKEN_FUZZ)
+  get_target_property(TOML_INCLUDE_DIRS tomlplusplus::tomlplusplus INTERFACE_INCLUDE_DIRECTORIES)
+  target_include_directories(thicken_toml SYSTEM INTERFACE ${TOML_INCLUDE_DIRS})
+  target_compile_definitions(thicken_toml INTERFACE TOML_HEADER_ONLY=1)
+else()
+  target_link_libraries(thicken_toml INTERFACE tomlplusplus::tomlplusplus)
+endif()
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
 # CHOLMOD (SuiteSparse 5, Debian's libsuitesparse-dev) ships no CMake package: find it by hand.
@@ -44,4 +74,7 @@ if(THICKEN_BUILD_TESTS)
 endif()
 if(THICKEN_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(THICKEN_FUZZ)
+  add_subdirectory(fuzz)
 endif()

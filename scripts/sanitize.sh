@@ -1,0 +1,24 @@
+#!/usr/bin/env bash
+# Builds thicken and its whole test suite with AddressSanitizer and UndefinedBehaviorSanitizer
+# (THICKEN_SANITIZE=ON, g++) into ${BUILD_DIR:-build-asan} and runs ctest there; the CLI tests
+# run the sanitized `thicken`. A finding aborts its test, so any exits non-zero
+# (docs/reliability.md).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+scripts/setup.sh
+build_dir=${BUILD_DIR:-build-asan}
+generator=()
+command -v ninja >/dev/null && generator=(-G Ninja)
+start=$SECONDS
+if [[ ! -f "$build_dir/CMakeCache.txt" ]]; then
+  cmake -S . -B "$build_dir" "${generator[@]}" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+    -DTHICKEN_SANITIZE=ON -DTHICKEN_BUILD_BENCH=OFF ${CMAKE_ARGS:-}
+fi
+nice -n 10 cmake --build "$build_dir" -j "$(nproc)"
+built=$SECONDS
+# Leaks count as findings; UB prints its stack before the abort.
+export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:detect_stack_use_after_return=1:check_initialization_order=1:strict_init_order=1}
+export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
+nice -n 10 ctest --test-dir "$build_dir" --output-on-failure -j "$(nproc)" --timeout 300 \
+  ${CTEST_ARGS:-}
+echo "sanitize: build $((built - start)) s, tests $((SECONDS - built)) s"
