@@ -6,6 +6,7 @@
 #include <optional>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "thicken/core/error.hpp"
@@ -81,7 +82,7 @@ Configuration parse_configuration(std::string_view text, std::string_view origin
   for (std::string s; std::getline(in, s);) lines.push_back(s);
 
   // Find the last frame: frames are "N", comment, N lines.
-  std::size_t start = 0, frame = std::string::npos;
+  std::size_t start = 0, frame = std::string::npos, frame_count = 0;
   while (start < lines.size()) {
     if (lines[start].find_first_not_of(" \t\r") == std::string::npos) {
       ++start;
@@ -92,14 +93,16 @@ Configuration parse_configuration(std::string_view text, std::string_view origin
     auto [p, ec] = std::from_chars(s.data() + s.find_first_not_of(' '), s.data() + s.size(), n);
     if (ec != std::errc() || n == 0)
       throw fail(start + 1, "expected the particle count, found \"" + s + "\"");
-    if (start + 2 + n > lines.size())
+    // Compared without start + 2 + n, which a huge count would wrap around.
+    if (lines.size() - start < 2 || n > lines.size() - start - 2)
       throw fail(lines.size(), "file ends inside a frame of " + std::to_string(n) + " particles");
     frame = start;
+    frame_count = n;
     start += 2 + n;
   }
   if (frame == std::string::npos) throw fail(1, "no frame found");
 
-  const std::size_t n = std::stoul(lines[frame]);
+  const std::size_t n = frame_count;
   const std::string& comment = lines[frame + 1];
   const auto lattice = comment_value(comment, "Lattice");
   if (!lattice) throw fail(frame + 2, "missing Lattice=\"L 0 0 0 L 0 0 0 L\"");
@@ -115,8 +118,15 @@ Configuration parse_configuration(std::string_view text, std::string_view origin
     throw fail(frame + 2, "Properties must be species:I:1:pos:R:3:radius:R:1");
 
   Configuration c{Particles{}, LeesEdwardsBox(h[0]), 0.0, 0.0};
-  if (auto g = comment_value(comment, "strain")) c.strain = std::stod(*g);
-  if (auto t = comment_value(comment, "time")) c.time = std::stod(*t);
+  // strain= and time= are optional; when given they must be finite numbers.
+  for (auto [key, value] : {std::pair{"strain", &c.strain}, std::pair{"time", &c.time}}) {
+    const auto written = comment_value(comment, key);
+    if (!written) continue;
+    const auto [end, ec] =
+        std::from_chars(written->data(), written->data() + written->size(), *value);
+    if (ec != std::errc() || end != written->data() + written->size() || !std::isfinite(*value))
+      throw fail(frame + 2, std::string(key) + "=" + *written + " is not allowed: a finite number");
+  }
   for (std::size_t i = 0; i < n; ++i) {
     const std::size_t ln = frame + 2 + i;
     std::istringstream row(lines[ln]);

@@ -55,5 +55,41 @@ TEST(ConfigurationFile, MalformedFilesNameTheLine) {
   fs::remove(p);
 }
 
+// Found by fuzz/configuration_file_fuzzer: std::stod threw std::invalid_argument (not an
+// InputError) for a strain= or time= that is not a number.
+TEST(ConfigurationFile, StrainAndTimeMustBeFiniteNumbers) {
+  const std::string rest = "2 1 1 1 1\n";
+  for (const std::string key :
+       {"strain=:.5", "time=abc", "strain=1e999", "time=nan", "strain=0.5x"}) {
+    const std::string text =
+        "1\nLattice=\"10 0 0 0 10 0 0 0 10\" Properties=species:I:1:pos:R:3:radius:R:1 " + key +
+        "\n" + rest;
+    try {
+      parse_configuration(text, "bad.xyz");
+      ADD_FAILURE() << "accepted: " << key;
+    } catch (const InputError& e) {
+      EXPECT_NE(
+          std::string(e.what()).find("bad.xyz:2: " + key + " is not allowed: a finite number"),
+          std::string::npos)
+          << e.what();
+    }
+  }
+}
+
+// Found by review while writing the fuzz target: a particle count near SIZE_MAX wrapped
+// start + 2 + n around, passed the end-of-file check, and the frame search never advanced.
+TEST(ConfigurationFile, HugeParticleCountIsRefusedNotWrappedAround) {
+  const std::string text =
+      "18446744073709551614\nLattice=\"10 0 0 0 10 0 0 0 10\" "
+      "Properties=species:I:1:pos:R:3:radius:R:1\n2 1 1 1 1\n";
+  try {
+    parse_configuration(text, "huge.xyz");
+    ADD_FAILURE() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("huge.xyz:3: file ends inside a frame"), std::string::npos)
+        << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace thicken
