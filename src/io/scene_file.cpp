@@ -19,6 +19,7 @@
 #include <toml++/toml.h>
 
 #include "thicken/core/error.hpp"
+#include "toml_text.hpp"
 
 namespace thicken {
 namespace {
@@ -193,7 +194,7 @@ std::string_view line_of(std::string_view text, std::size_t number) {
 }
 
 // A value as the user wrote it (1e4, not 10000.0), cut out of the text through toml++'s source
-// region; toml++'s own formatting when the value spans lines.
+// region; formatted by toml_text when the value spans lines.
 std::string as_written(std::string_view text, const toml::node& node) {
   if (node.is_table()) return "(a table)";
   const toml::source_region& region = node.source();
@@ -203,9 +204,7 @@ std::string as_written(std::string_view text, const toml::node& node) {
     const std::size_t last = byte_of_column(line, region.end.column);
     if (first < last) return std::string(line.substr(first, last - first));
   }
-  std::ostringstream out;
-  node.visit([&out](const auto& value) { out << value; });
-  return out.str();
+  return toml_text(node);
 }
 
 // TOML's dotted-key syntax: bare keys as they are, anything else quoted.
@@ -633,7 +632,7 @@ RunSetup parse_scene(std::string_view text, std::string_view origin,
                      const std::filesystem::path& base_directory) {
   toml::table root;
   try {
-    root = toml::parse(text, origin);
+    root = parse_toml(text, origin);
   } catch (const toml::parse_error& e) {
     const toml::source_position where = e.source().begin;
     throw InputError(std::string(origin) + ", line " + std::to_string(where.line) + ", column " +

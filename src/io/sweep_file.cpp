@@ -10,6 +10,7 @@
 #include "thicken/core/error.hpp"
 #include "thicken/io/number_text.hpp"
 #include "thicken/io/scene_file.hpp"
+#include "toml_text.hpp"
 
 namespace thicken {
 namespace {
@@ -76,9 +77,7 @@ void set_value(toml::table& root, const std::string& key, const toml::node& valu
 std::string value_text(const toml::node& v) {
   if (const auto* i = v.as_integer()) return std::to_string(i->get());
   if (const auto* d = v.as_floating_point()) return exact_text(d->get());
-  std::ostringstream s;
-  v.visit([&s](const auto& x) { s << x; });
-  return s.str();
+  return toml_text(v);
 }
 
 // Every array under [vary], with its dotted key.
@@ -116,7 +115,7 @@ SweepPlan read_sweep_file(const std::filesystem::path& path) {
 SweepPlan parse_sweep(std::string_view text, const std::filesystem::path& path) {
   toml::table root;
   try {
-    root = toml::parse(text, path.string());
+    root = parse_toml(text, path.string());
   } catch (const toml::parse_error& e) {
     throw InputError(path.string() + ", line " + std::to_string(e.source().begin.line) +
                      ": TOML syntax error: " + std::string(e.description()));
@@ -172,7 +171,7 @@ SweepPlan parse_sweep(std::string_view text, const std::filesystem::path& path) 
     throw InputError(path.string() + ": vary", "(missing or empty)",
                      "a table [vary] (or tables [[vary]]) with at least one list of values");
 
-  toml::table base_table = toml::parse(base_text, base_path.string());
+  toml::table base_table = parse_toml(base_text, base_path.string());
   // A relative particle file is made absolute: run scenes live in another directory.
   if (auto file = base_table["particles"]["file"].value<std::string>()) {
     std::filesystem::path p(*file);
@@ -218,8 +217,8 @@ void add_product(SweepPlan& plan, const std::vector<Variable>& vars, const toml:
     }
     std::ostringstream scene;
     scene << "# Written by thicken sweep from " << path.filename().string() << " (base "
-          << base_path.filename().string() << ")\n"
-          << t << '\n';
+          << base_path.filename().string() << ")\n";
+    write_toml(scene, t);
     SweepRun run{name, scene.str()};
     parse_scene(run.scene_text, path.string() + " (run " + name + ")", base_path.parent_path());
     plan.runs.push_back(std::move(run));
