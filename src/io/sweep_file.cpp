@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <fstream>
+#include <set>
 #include <sstream>
 #include <utility>
 
@@ -35,6 +36,9 @@ const Alias* alias_of_key(const std::string& key) {
     if (key == a.name || key == a.key) return &a;
   return nullptr;
 }
+
+// More runs than any campaign needs, few enough to validate in seconds.
+constexpr std::size_t max_runs = 10000;
 
 struct Variable {
   std::string key;    // dotted scene key
@@ -86,6 +90,11 @@ void collect(const toml::table& t, const std::string& prefix, std::vector<Variab
   for (const auto& [k, node] : t) {
     const std::string key =
         prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
+    // An empty part ("", "a..b", "a.") names no scene key (and "" left no part to set).
+    if (k.str().empty() || key.front() == '.' || key.back() == '.' ||
+        key.find("..") != std::string::npos)
+      throw InputError(path.string() + ": vary.\"" + key + "\"", value_text(node),
+                       "a scene key or an alias, each part non-empty, e.g. \"run.strain\"");
     if (const auto* sub = node.as_table()) {
       collect(*sub, key, out, path);
       continue;
@@ -181,12 +190,22 @@ SweepPlan parse_sweep(std::string_view text, const std::filesystem::path& path) 
           std::filesystem::absolute(base_path.parent_path() / p).lexically_normal().string());
     }
   }
+  // Counted before any run is made: a few short lists can ask for more runs than fit in memory.
+  std::size_t count = 0;
+  for (const auto& vars : groups) {
+    std::size_t product = 1;
+    for (const auto& v : vars) product = std::min(product * v.array->size(), max_runs + 1);
+    count = std::min(count + product, max_runs + 1);
+  }
+  if (count > max_runs)
+    throw InputError(path.string() + ": vary", "more than " + std::to_string(max_runs) + " runs",
+                     "at most " + std::to_string(max_runs) + " runs in one sweep file");
   for (const auto& vars : groups) add_product(plan, vars, base_table, path, base_path);
-  for (std::size_t a = 0; a < plan.runs.size(); ++a)
-    for (std::size_t b = a + 1; b < plan.runs.size(); ++b)
-      if (plan.runs[a].name == plan.runs[b].name)
-        throw InputError(path.string() + ": vary", plan.runs[a].name,
-                         "each run once (two [[vary]] tables give the same run)");
+  std::set<std::string> names;
+  for (const auto& run : plan.runs)
+    if (!names.insert(run.name).second)
+      throw InputError(path.string() + ": vary", run.name,
+                       "each run once (two [[vary]] tables give the same run)");
   return plan;
 }
 
