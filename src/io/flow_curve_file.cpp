@@ -120,11 +120,13 @@ double csv_number(const CsvTable& t, const std::filesystem::path& path, std::siz
                             t.header[static_cast<std::size_t>(column)];
   if (s.empty()) {
     if (empty_allowed) return std::numeric_limits<double>::quiet_NaN();
-    throw InputError(where, "(empty)", "a number");
+    throw InputError(where, "(empty)", "a finite number");
   }
+  // nan and inf are refused: the analysis groups rows by (xi, phi) in ordered maps.
   double v = 0.0;
   const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
-  if (ec != std::errc() || end != s.data() + s.size()) throw InputError(where, s, "a number");
+  if (ec != std::errc() || end != s.data() + s.size() || !std::isfinite(v))
+    throw InputError(where, s, "a finite number");
   return v;
 }
 

@@ -44,8 +44,8 @@ struct CsvTable {
 };
 CsvTable read_csv(const std::filesystem::path& path);
 CsvTable parse_csv(std::string_view text, const std::filesystem::path& path);
-// The number in cell (row, column); an InputError naming file, line and column if it is not one.
-// An empty cell reads as NaN when empty_allowed.
+// The number in cell (row, column); an InputError naming file, line and column if it is not a
+// finite one (nan and inf are refused). An empty cell reads as NaN when empty_allowed.
 double csv_number(const CsvTable& t, const std::filesystem::path& path, std::size_t row, int column,
                   bool empty_allowed = false);
 

@@ -1,0 +1,52 @@
+#include "thicken/io/flow_curve_file.hpp"
+
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "thicken/core/error.hpp"
+
+namespace thicken {
+namespace {
+
+const std::string header = "sigma,xi,phi,eta_r,f\n";
+
+TEST(FlowCurveFile, ParsesTheRequiredColumnsAndSkipsComments) {
+  const auto points =
+      parse_flow_curve("# a comment\n" + header + "0.5,0.2,0.53,20,0.1\n", "flowcurve.csv");
+  ASSERT_EQ(points.size(), 1u);
+  EXPECT_EQ(points[0].sigma, 0.5);
+  EXPECT_EQ(points[0].xi, 0.2);
+  EXPECT_EQ(points[0].eta_r, 20.0);
+  EXPECT_EQ(points[0].f_sem, 0.0);  // optional column absent
+}
+
+// Found by review of fuzz/flow_curve_file_fuzzer's coverage: from_chars reads "nan" and "inf",
+// which passed as numbers; a NaN xi or phi then broke the ordered maps of the analysis.
+TEST(FlowCurveFile, NanAndInfinityAreRefusedWithTheirLineAndColumn) {
+  for (const std::string row : {"0.5,nan,0.53,20,0.1", "inf,0,0.53,20,0.1", "0.5,0,-inf,20,0.1"}) {
+    try {
+      parse_flow_curve(header + row + "\n", "flowcurve.csv");
+      ADD_FAILURE() << "accepted: " << row;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("flowcurve.csv, line 2, column "), std::string::npos)
+          << e.what();
+      EXPECT_NE(std::string(e.what()).find("is not allowed: a finite number"), std::string::npos)
+          << e.what();
+    }
+  }
+}
+
+TEST(FlowCurveFile, RowsOfTheWrongWidthNameTheirLine) {
+  try {
+    parse_csv("a,b\n1,2\n1,2,3\n", "t.csv");
+    FAIL() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("t.csv, line 3: 3 cells, the header has 2"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace thicken
