@@ -13,7 +13,7 @@
 // seed (particles.seed). Several [[vary]] tables instead of one [vary] give the union of their
 // products (e.g. other stresses for another composition). Keys are taken in alphabetical order
 // (TOML tables are unordered), the last fastest; a run's name joins label and value of each, e.g.
-// "stress10_xi0.2". Every run's scene is validated before any run starts.
+// "stress10_xi0.2". Every run's scene is validated before any run starts; at most 10000 runs.
 #include <filesystem>
 #include <string>
 #include <string_view>

@@ -21,7 +21,7 @@ TEST(FlowCurveFile, ParsesTheRequiredColumnsAndSkipsComments) {
   EXPECT_EQ(points[0].f_sem, 0.0);  // optional column absent
 }
 
-// Found by review of fuzz/flow_curve_file_fuzzer's coverage: from_chars reads "nan" and "inf",
+// Found by review while writing the fuzz target: from_chars reads "nan" and "inf",
 // which passed as numbers; a NaN xi or phi then broke the ordered maps of the analysis.
 TEST(FlowCurveFile, NanAndInfinityAreRefusedWithTheirLineAndColumn) {
   for (const std::string row : {"0.5,nan,0.53,20,0.1", "inf,0,0.53,20,0.1", "0.5,0,-inf,20,0.1"}) {

@@ -48,8 +48,8 @@ TEST_F(SweepFile, ProductOfTheListsTheLastFastest) {
   EXPECT_EQ(plan.directory, dir_ / "sweep");
 }
 
-// Found by review of fuzz/sweep_file_fuzzer's inputs: an empty key under [vary] split into no
-// parts, and setting it took back() of an empty vector.
+// Found by review while writing the fuzz target (then replayed through it): an empty key under
+// [vary] split into no parts, and setting it took back() of an empty vector.
 TEST_F(SweepFile, KeysWithAnEmptyPartAreRefused) {
   for (const std::string key : {"\"\"", "\"run.\"", "\".strain\"", "\"run..strain\""}) {
     const std::string message = error("[vary]\n" + key + " = [1]\n");
@@ -60,7 +60,7 @@ TEST_F(SweepFile, KeysWithAnEmptyPartAreRefused) {
   }
 }
 
-// Found by review of the fuzz target's speed: a few short lists asked for any number of runs,
+// Found by review while writing the fuzz target: a few short lists asked for any number of runs,
 // each validated and held in memory (10^4 took 6 s under ASan, and the name check was quadratic).
 TEST_F(SweepFile, MoreThanTenThousandRunsAreRefusedBeforeAnyIsMade) {
   const std::string ten = "[1, 2, 3, 4, 5, 6, 7, 8, 9, 10]";
