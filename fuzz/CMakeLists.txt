@@ -5,7 +5,7 @@ add_custom_target(fuzzers)
 
 function(thicken_fuzzer name)
   add_executable(${name}_fuzzer ${name}_fuzzer.cpp)
-  target_link_libraries(${name}_fuzzer PRIVATE thicken thicken_warnings thicken_toml)
+  target_link_libraries(${name}_fuzzer PRIVATE thicken thicken_warnings)
   target_link_options(${name}_fuzzer PRIVATE -fsanitize=fuzzer)
   add_dependencies(fuzzers ${name}_fuzzer)
   set_property(GLOBAL APPEND PROPERTY THICKEN_FUZZERS ${name})
