@@ -16,11 +16,12 @@ option(THICKEN_SANITIZE "Build everything with AddressSanitizer and UBSan (scrip
 option(THICKEN_FUZZ "Build the libFuzzer targets in fuzz/ (clang only, scripts/fuzz.sh)" OFF)
 
 # Instrumented builds (docs/reliability.md). Every target is instrumented, so the CLI tests run
-# the sanitized `thicken`; -fno-sanitize-recover makes undefined behaviour fail the test, and
-# libstdc++'s assertions catch an out-of-range operator[] or front() of an empty container.
+# the sanitized `thicken`; -fno-sanitize-recover makes undefined behaviour fail the test (g++'s
+# "undefined" leaves out float-cast-overflow, clang's has it), and libstdc++'s assertions catch an
+# out-of-range operator[] or front() of an empty container.
 if(THICKEN_SANITIZE OR THICKEN_FUZZ)
-  set(THICKEN_SANITIZER_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=all
-                              -fno-omit-frame-pointer)
+  set(THICKEN_SANITIZER_FLAGS -fsanitize=address,undefined,float-cast-overflow
+                              -fno-sanitize-recover=all -fno-omit-frame-pointer)
   add_compile_options(${THICKEN_SANITIZER_FLAGS})
   add_compile_definitions(_GLIBCXX_ASSERTIONS)
   add_link_options(${THICKEN_SANITIZER_FLAGS})
