@@ -2,7 +2,8 @@
 # Builds thicken and its whole test suite with AddressSanitizer and UndefinedBehaviorSanitizer
 # (THICKEN_SANITIZE=ON, g++) into ${BUILD_DIR:-build-asan} and runs ctest there; the CLI tests
 # run the sanitized `thicken`. A finding aborts its test, so any exits non-zero
-# (docs/reliability.md).
+# (docs/reliability.md). Debug at -O1: assert() stays on, and it builds in half the time of -O2
+# with the tests no slower.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh
@@ -11,13 +12,14 @@ generator=()
 command -v ninja >/dev/null && generator=(-G Ninja)
 start=$SECONDS
 if [[ ! -f "$build_dir/CMakeCache.txt" ]]; then
-  cmake -S . -B "$build_dir" "${generator[@]}" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-    -DTHICKEN_SANITIZE=ON -DTHICKEN_BUILD_BENCH=OFF ${CMAKE_ARGS:-}
+  cmake -S . -B "$build_dir" "${generator[@]}" -DCMAKE_BUILD_TYPE=Debug \
+    -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g" -DTHICKEN_SANITIZE=ON -DTHICKEN_BUILD_BENCH=OFF ${CMAKE_ARGS:-}
 fi
 nice -n 10 cmake --build "$build_dir" -j "$(nproc)"
 built=$SECONDS
 # Leaks count as findings; UB prints its stack before the abort.
-export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:detect_stack_use_after_return=1:check_initialization_order=1:strict_init_order=1}
+asan=detect_leaks=1:detect_stack_use_after_return=1:check_initialization_order=1:strict_init_order=1
+export ASAN_OPTIONS=${ASAN_OPTIONS:-$asan}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
 nice -n 10 ctest --test-dir "$build_dir" --output-on-failure -j "$(nproc)" --timeout 300 \
   ${CTEST_ARGS:-}
