@@ -2,8 +2,8 @@
 # Builds thicken and its whole test suite with AddressSanitizer and UndefinedBehaviorSanitizer
 # (THICKEN_SANITIZE=ON, g++) into ${BUILD_DIR:-build-asan} and runs ctest there; the CLI tests
 # run the sanitized `thicken`. A finding aborts its test, so any exits non-zero
-# (docs/reliability.md). Debug at -O1: assert() stays on, and it builds in half the time of -O2
-# with the tests no slower.
+# (docs/reliability.md). Debug at -O1 with line tables only (-g1): assert() stays on, the stacks
+# name lines, and it builds in under half the time of -O2 -g with the tests no slower.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh
@@ -13,7 +13,7 @@ command -v ninja >/dev/null && generator=(-G Ninja)
 start=$SECONDS
 if [[ ! -f "$build_dir/CMakeCache.txt" ]]; then
   cmake -S . -B "$build_dir" "${generator[@]}" -DCMAKE_BUILD_TYPE=Debug \
-    -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g" -DTHICKEN_SANITIZE=ON -DTHICKEN_BUILD_BENCH=OFF ${CMAKE_ARGS:-}
+    -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g1" -DTHICKEN_SANITIZE=ON -DTHICKEN_BUILD_BENCH=OFF ${CMAKE_ARGS:-}
 fi
 nice -n 10 cmake --build "$build_dir" -j "$(nproc)"
 built=$SECONDS
