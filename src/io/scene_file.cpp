@@ -519,8 +519,9 @@ NeighbourSettings parse_neighbours(const TableReader& top) {
 }
 
 IntegratorSettings parse_integrator(const TableReader& top) {
-  const auto t = top.table("integrator", {"method", "rtol", "atol", "max_steps", "max_order",
-                                          "max_step", "restart", "disp_max"});
+  const auto t =
+      top.table("integrator", {"method", "rtol", "atol", "max_steps", "max_order", "max_step",
+                               "restart", "disp_max", "spring_scale", "nonlinear_convergence"});
   IntegratorSettings s;
   if (!t) return s;
   s.method = get_choice(*t, "method", method_names, s.method);
@@ -537,15 +538,21 @@ IntegratorSettings parse_integrator(const TableReader& top) {
   s.max_step = t->get<double>("max_step", number(at_least(0.0)), s.max_step);
   s.restart = get_choice(*t, "restart", restart_names, s.restart);
   s.disp_max = t->get<double>("disp_max", number(open(0.0, 1.0)), s.disp_max);
+  s.spring_scale = t->get<double>("spring_scale", number(above(0.0)), s.spring_scale);
+  s.nonlinear_convergence = t->get<double>("nonlinear_convergence", number(open_closed(0.0, 1.0)),
+                                           s.nonlinear_convergence);
   return s;
 }
 
 ForceBalanceSettings parse_force_balance(const TableReader& top) {
-  const auto t = top.table("force_balance", {"solver", "cg_tolerance", "cg_max_iterations"});
+  const auto t = top.table("force_balance",
+                           {"solver", "cg_tolerance", "cg_probe_tolerance", "cg_max_iterations"});
   ForceBalanceSettings s;
+  s.cg_probe_tolerance = 0.0;  // not given: parse_scene derives it from rtol
   if (!t) return s;
   s.solver = get_choice(*t, "solver", linear_solver_names, s.solver);
   s.cg_tolerance = t->get<double>("cg_tolerance", number(open(0.0, 1.0)), s.cg_tolerance);
+  s.cg_probe_tolerance = t->get<double>("cg_probe_tolerance", number(open(0.0, 1.0)), 0.0);
   s.cg_max_iterations = t->get<int>("cg_max_iterations", integer(at_least(1)), s.cg_max_iterations);
   return s;
 }
@@ -558,10 +565,11 @@ Rule<double> number(Interval i, std::string_view note) {
 }
 
 void parse_run(const TableReader& top, RunSetup& setup) {
-  const TableReader t = top.required_table("run",
-                                           {"strain", "output_interval", "average_from",
-                                            "average_to", "trajectory_interval", "contact_strains"},
-                                           "a table [run] with strain");
+  const TableReader t = top.required_table(
+      "run",
+      {"strain", "output_interval", "average_from", "average_to", "trajectory_interval",
+       "contact_strains", "checkpoint_interval", "max_overlap", "jammed_viscosity"},
+      "a table [run] with strain");
   const double strain = t.get<double>("strain", number(above(0.0)));
   setup.strain = strain;
   // The default interval shrinks with a short run so that leaving the key out is always valid.
@@ -580,6 +588,12 @@ void parse_run(const TableReader& top, RunSetup& setup) {
       strain);
   setup.output.contact_strains =
       t.get_numbers("contact_strains", number(closed(0.0, strain), "within [0, run.strain]"));
+  setup.output.checkpoint_interval =
+      t.get<double>("checkpoint_interval", number(above(0.0)), defaults.checkpoint_interval);
+  setup.output.max_overlap =
+      t.get<double>("max_overlap", number(open(0.0, 2.0)), defaults.max_overlap);
+  setup.output.jammed_viscosity =
+      t.get<double>("jammed_viscosity", number(above(1.0)), defaults.jammed_viscosity);
   std::sort(setup.output.contact_strains.begin(), setup.output.contact_strains.end());
 }
 
@@ -653,7 +667,13 @@ RunSetup parse_scene(std::string_view text, std::string_view origin,
   setup.neighbours = parse_neighbours(top);
   setup.integrator = parse_integrator(top);
   setup.force_balance = parse_force_balance(top);
+  // Probes need a solve error well below rtol, not below cg_tolerance (docs/performance.md).
+  if (setup.force_balance.cg_probe_tolerance == 0.0)
+    setup.force_balance.cg_probe_tolerance =
+        std::max(setup.force_balance.cg_tolerance, 0.01 * setup.integrator.rtol);
   parse_run(top, setup);
+  setup.source_text = std::string(text);
+  setup.source_origin = std::string(origin);
   return setup;
 }
 
@@ -687,10 +707,13 @@ nlohmann::json to_json(const RunSetup& setup) {
         {"max_order", integrator.max_order},
         {"max_step", integrator.max_step},
         {"restart", std::string(name_of(restart_names, integrator.restart))},
-        {"disp_max", integrator.disp_max}}},
+        {"disp_max", integrator.disp_max},
+        {"spring_scale", integrator.spring_scale},
+        {"nonlinear_convergence", integrator.nonlinear_convergence}}},
       {"force_balance",
        {{"solver", std::string(linear_solver_name(setup.force_balance.solver))},
         {"cg_tolerance", setup.force_balance.cg_tolerance},
+        {"cg_probe_tolerance", setup.force_balance.cg_probe_tolerance},
         {"cg_max_iterations", setup.force_balance.cg_max_iterations}}},
       {"run",
        {{"strain", setup.strain},
@@ -698,7 +721,10 @@ nlohmann::json to_json(const RunSetup& setup) {
         {"average_from", setup.average.from},
         {"average_to", setup.average.to},
         {"trajectory_interval", setup.output.trajectory_interval},
-        {"contact_strains", setup.output.contact_strains}}},
+        {"contact_strains", setup.output.contact_strains},
+        {"checkpoint_interval", setup.output.checkpoint_interval},
+        {"max_overlap", setup.output.max_overlap},
+        {"jammed_viscosity", setup.output.jammed_viscosity}}},
   };
 }
 
