@@ -18,7 +18,9 @@ MeanWithError block_average(std::span<const double> values, int blocks) {
   r.mean = sum / static_cast<double>(values.size());
 
   const auto n = values.size();
-  const auto b = static_cast<std::size_t>(std::clamp<long>(blocks, 1, static_cast<long>(n / 2)));
+  // At least one block even for a single sample (clamp with hi < lo is undefined).
+  const long most = std::max(1L, static_cast<long>(n / 2));
+  const auto b = static_cast<std::size_t>(std::clamp<long>(blocks, 1, most));
   if (b < 2) {
     r.sem = std::numeric_limits<double>::quiet_NaN();
     return r;

@@ -17,6 +17,16 @@ TEST(BlockAverage, ConstantSeriesHasZeroError) {
   EXPECT_EQ(m.samples, 100);
 }
 
+// Found by scripts/sanitize.sh (libstdc++'s assertions) on a run whose window held one row:
+// std::clamp(blocks, 1, n / 2) with n / 2 = 0 < 1 is undefined.
+TEST(BlockAverage, OneSampleHasAMeanAndNoError) {
+  const std::vector<double> v = {3.0};
+  const auto m = block_average(v, 10);
+  EXPECT_DOUBLE_EQ(m.mean, 3.0);
+  EXPECT_TRUE(std::isnan(m.sem));
+  EXPECT_EQ(m.samples, 1);
+}
+
 TEST(BlockAverage, IndependentSamplesGiveSigmaOverRootN) {
   // Over many independent series the block estimate of the error matches sigma / sqrt(n).
   std::mt19937_64 rng(11);
