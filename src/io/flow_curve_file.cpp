@@ -23,6 +23,15 @@ std::string mean_and_sem(const nlohmann::json& summary, const std::string& key) 
   return cell(summary[key]["mean"]) + "," + cell(summary[key]["sem"]);
 }
 
+// The whole file, or an InputError naming it.
+std::string file_text(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError("cannot read " + path.string() + ": no such file or not readable");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
 }  // namespace
 
 const std::vector<std::string>& flow_curve_observables() {
@@ -68,8 +77,11 @@ int CsvTable::column(const std::string& name) const {
 }
 
 CsvTable read_csv(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError("cannot read " + path.string() + ": no such file or not readable");
+  return parse_csv(file_text(path), path);
+}
+
+CsvTable parse_csv(std::string_view text, const std::filesystem::path& path) {
+  std::istringstream in{std::string(text)};
   CsvTable t;
   std::string line;
   int number = 0;
@@ -108,16 +120,23 @@ double csv_number(const CsvTable& t, const std::filesystem::path& path, std::siz
                             t.header[static_cast<std::size_t>(column)];
   if (s.empty()) {
     if (empty_allowed) return std::numeric_limits<double>::quiet_NaN();
-    throw InputError(where, "(empty)", "a number");
+    throw InputError(where, "(empty)", "a finite number");
   }
+  // nan and inf are refused: the analysis groups rows by (xi, phi) in ordered maps.
   double v = 0.0;
   const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
-  if (ec != std::errc() || end != s.data() + s.size()) throw InputError(where, s, "a number");
+  if (ec != std::errc() || end != s.data() + s.size() || !std::isfinite(v))
+    throw InputError(where, s, "a finite number");
   return v;
 }
 
 std::vector<FlowCurvePoint> read_flow_curve(const std::filesystem::path& path) {
-  const CsvTable t = read_csv(path);
+  return parse_flow_curve(file_text(path), path);
+}
+
+std::vector<FlowCurvePoint> parse_flow_curve(std::string_view text,
+                                             const std::filesystem::path& path) {
+  const CsvTable t = parse_csv(text, path);
   auto required = [&](const char* name) {
     const int c = t.column(name);
     if (c < 0)

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <fstream>
+#include <set>
 #include <sstream>
 #include <utility>
 
@@ -10,6 +11,7 @@
 #include "thicken/core/error.hpp"
 #include "thicken/io/number_text.hpp"
 #include "thicken/io/scene_file.hpp"
+#include "toml_text.hpp"
 
 namespace thicken {
 namespace {
@@ -34,6 +36,9 @@ const Alias* alias_of_key(const std::string& key) {
     if (key == a.name || key == a.key) return &a;
   return nullptr;
 }
+
+// More runs than any campaign needs, few enough to validate in seconds.
+constexpr std::size_t max_runs = 10000;
 
 struct Variable {
   std::string key;    // dotted scene key
@@ -76,9 +81,7 @@ void set_value(toml::table& root, const std::string& key, const toml::node& valu
 std::string value_text(const toml::node& v) {
   if (const auto* i = v.as_integer()) return std::to_string(i->get());
   if (const auto* d = v.as_floating_point()) return exact_text(d->get());
-  std::ostringstream s;
-  v.visit([&s](const auto& x) { s << x; });
-  return s.str();
+  return toml_text(v);
 }
 
 // Every array under [vary], with its dotted key.
@@ -87,6 +90,11 @@ void collect(const toml::table& t, const std::string& prefix, std::vector<Variab
   for (const auto& [k, node] : t) {
     const std::string key =
         prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
+    // An empty part ("", "a..b", "a.") names no scene key (and "" left no part to set).
+    if (k.str().empty() || key.front() == '.' || key.back() == '.' ||
+        key.find("..") != std::string::npos)
+      throw InputError(path.string() + ": vary.\"" + key + "\"", value_text(node),
+                       "a scene key or an alias, each part non-empty, e.g. \"run.strain\"");
     if (const auto* sub = node.as_table()) {
       collect(*sub, key, out, path);
       continue;
@@ -110,10 +118,13 @@ void add_product(SweepPlan& plan, const std::vector<Variable>& vars, const toml:
 }  // namespace
 
 SweepPlan read_sweep_file(const std::filesystem::path& path) {
-  const std::string text = read_text(path, "sweep file");
+  return parse_sweep(read_text(path, "sweep file"), path);
+}
+
+SweepPlan parse_sweep(std::string_view text, const std::filesystem::path& path) {
   toml::table root;
   try {
-    root = toml::parse(text, path.string());
+    root = parse_toml(text, path.string());
   } catch (const toml::parse_error& e) {
     throw InputError(path.string() + ", line " + std::to_string(e.source().begin.line) +
                      ": TOML syntax error: " + std::string(e.description()));
@@ -169,7 +180,7 @@ SweepPlan read_sweep_file(const std::filesystem::path& path) {
     throw InputError(path.string() + ": vary", "(missing or empty)",
                      "a table [vary] (or tables [[vary]]) with at least one list of values");
 
-  toml::table base_table = toml::parse(base_text, base_path.string());
+  toml::table base_table = parse_toml(base_text, base_path.string());
   // A relative particle file is made absolute: run scenes live in another directory.
   if (auto file = base_table["particles"]["file"].value<std::string>()) {
     std::filesystem::path p(*file);
@@ -179,12 +190,22 @@ SweepPlan read_sweep_file(const std::filesystem::path& path) {
           std::filesystem::absolute(base_path.parent_path() / p).lexically_normal().string());
     }
   }
+  // Counted before any run is made: a few short lists can ask for more runs than fit in memory.
+  std::size_t count = 0;
+  for (const auto& vars : groups) {
+    std::size_t product = 1;
+    for (const auto& v : vars) product = std::min(product * v.array->size(), max_runs + 1);
+    count = std::min(count + product, max_runs + 1);
+  }
+  if (count > max_runs)
+    throw InputError(path.string() + ": vary", "more than " + std::to_string(max_runs) + " runs",
+                     "at most " + std::to_string(max_runs) + " runs in one sweep file");
   for (const auto& vars : groups) add_product(plan, vars, base_table, path, base_path);
-  for (std::size_t a = 0; a < plan.runs.size(); ++a)
-    for (std::size_t b = a + 1; b < plan.runs.size(); ++b)
-      if (plan.runs[a].name == plan.runs[b].name)
-        throw InputError(path.string() + ": vary", plan.runs[a].name,
-                         "each run once (two [[vary]] tables give the same run)");
+  std::set<std::string> names;
+  for (const auto& run : plan.runs)
+    if (!names.insert(run.name).second)
+      throw InputError(path.string() + ": vary", run.name,
+                       "each run once (two [[vary]] tables give the same run)");
   return plan;
 }
 
@@ -215,8 +236,8 @@ void add_product(SweepPlan& plan, const std::vector<Variable>& vars, const toml:
     }
     std::ostringstream scene;
     scene << "# Written by thicken sweep from " << path.filename().string() << " (base "
-          << base_path.filename().string() << ")\n"
-          << t << '\n';
+          << base_path.filename().string() << ")\n";
+    write_toml(scene, t);
     SweepRun run{name, scene.str()};
     parse_scene(run.scene_text, path.string() + " (run " + name + ")", base_path.parent_path());
     plan.runs.push_back(std::move(run));

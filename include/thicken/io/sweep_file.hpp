@@ -13,9 +13,10 @@
 // seed (particles.seed). Several [[vary]] tables instead of one [vary] give the union of their
 // products (e.g. other stresses for another composition). Keys are taken in alphabetical order
 // (TOML tables are unordered), the last fastest; a run's name joins label and value of each, e.g.
-// "stress10_xi0.2". Every run's scene is validated before any run starts.
+// "stress10_xi0.2". Every run's scene is validated before any run starts; at most 10000 runs.
 #include <filesystem>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace thicken {
@@ -43,5 +44,8 @@ struct SweepPlan {
 };
 
 SweepPlan read_sweep_file(const std::filesystem::path& path);
+// The same from the sweep file's text: path names it in error messages, and base and directory
+// are relative to its directory (the base scene is still read from disk).
+SweepPlan parse_sweep(std::string_view text, const std::filesystem::path& path);
 
 }  // namespace thicken
