@@ -15,6 +15,7 @@ thicken_fuzzer(scene_file)
 thicken_fuzzer(configuration_file)
 thicken_fuzzer(flow_curve_file)
 thicken_fuzzer(sweep_file)
+thicken_fuzzer(checkpoint_file)
 
 # The list scripts/fuzz.sh runs, one name a line.
 get_property(THICKEN_FUZZER_NAMES GLOBAL PROPERTY THICKEN_FUZZERS)
