@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "thicken/core/error.hpp"
+#include "thicken/io/statistics_json.hpp"
 
 namespace thicken {
 namespace {
@@ -42,30 +43,6 @@ json blob(const std::vector<T>& v) {
   std::vector<std::uint8_t> bytes(v.size() * sizeof(T));
   if (!v.empty()) std::memcpy(bytes.data(), v.data(), bytes.size());
   return json::binary(std::move(bytes));
-}
-
-json statistics_json(const IntegratorStatistics& s) {
-  return {{"steps", s.steps},
-          {"rhs_evals", s.rhs_evals},
-          {"linear_rhs_evals", s.linear_rhs_evals},
-          {"error_test_failures", s.error_test_failures},
-          {"nonlinear_iterations", s.nonlinear_iterations},
-          {"nonlinear_failures", s.nonlinear_failures},
-          {"linear_iterations", s.linear_iterations},
-          {"root_evals", s.root_evals},
-          {"roots_found", s.roots_found},
-          {"restarts", s.restarts}};
-}
-
-json solver_json(const ResistanceSolverStatistics& s) {
-  return {{"factorizations", s.factorizations},
-          {"symbolic_analyses", s.symbolic_analyses},
-          {"solves", s.solves},
-          {"cg_iterations", s.cg_iterations},
-          {"matrix_non_zeros", s.matrix_non_zeros},
-          {"factor_non_zeros", s.factor_non_zeros},
-          {"factorize_seconds", s.factorize_seconds},
-          {"solve_seconds", s.solve_seconds}};
 }
 
 json dynamics_json(const DynamicsSnapshot& d) {
@@ -240,8 +217,8 @@ std::string encode_checkpoint(const Checkpoint& c) {
                       {"next_contact_snapshot", c.next_contact_snapshot},
                       {"last_output_time", c.last_output_time},
                       {"window_samples", samples},
-                      {"integrator", statistics_json(c.integrator)},
-                      {"force_balance", solver_json(c.force_balance)},
+                      {"integrator", to_json(c.integrator)},
+                      {"force_balance", to_json(c.force_balance)},
                       {"wall_seconds", c.wall_seconds},
                       {"timeseries_bytes", c.timeseries_bytes},
                       {"trajectory_bytes", c.trajectory_bytes},

@@ -17,6 +17,7 @@
 #include "thicken/io/configuration_file.hpp"
 #include "thicken/io/contact_file.hpp"
 #include "thicken/io/csv_writer.hpp"
+#include "thicken/io/statistics_json.hpp"
 #include "thicken/rheology/contact_statistics.hpp"
 #include "thicken/rheology/steady_state.hpp"
 #include "thicken/rheology/stress.hpp"
@@ -114,30 +115,11 @@ bool is_averaged(const std::string& column) {
          column != "wall_seconds";
 }
 
-nlohmann::json solver_json(const IntegratorStatistics& s) {
-  return {{"steps", s.steps},
-          {"rhs_evals", s.rhs_evals},
-          {"linear_rhs_evals", s.linear_rhs_evals},
-          {"error_test_failures", s.error_test_failures},
-          {"nonlinear_iterations", s.nonlinear_iterations},
-          {"nonlinear_failures", s.nonlinear_failures},
-          {"linear_iterations", s.linear_iterations},
-          {"root_evals", s.root_evals},
-          {"roots_found", s.roots_found},
-          {"restarts", s.restarts}};
-}
-
 nlohmann::json force_balance_json(const ResistanceSolverStatistics& s,
                                   const ForceBalanceSettings& settings) {
-  return {{"solver", linear_solver_name(settings.solver)},
-          {"factorizations", s.factorizations},
-          {"symbolic_analyses", s.symbolic_analyses},
-          {"solves", s.solves},
-          {"cg_iterations", s.cg_iterations},
-          {"matrix_non_zeros", s.matrix_non_zeros},
-          {"factor_non_zeros", s.factor_non_zeros},
-          {"factorize_seconds", s.factorize_seconds},
-          {"solve_seconds", s.solve_seconds}};
+  nlohmann::json j = to_json(s);
+  j["solver"] = linear_solver_name(settings.solver);
+  return j;
 }
 
 }  // namespace
@@ -586,7 +568,7 @@ class Run {
     }
     summary["steady_state"] = steady;
     const auto stats = statistics();
-    summary["solver"] = solver_json(stats);
+    summary["solver"] = to_json(stats);
     summary["solver"]["method"] = integration_method_name(setup_.integrator.method);
     if (const auto* ls = system_.solver_statistics())
       summary["force_balance"] = force_balance_json(solver_before_ + *ls, setup_.force_balance);
