@@ -50,27 +50,9 @@ json dynamics_json(const DynamicsSnapshot& d) {
   for (const auto& p : d.frictional_pairs) pairs.insert(pairs.end(), {p.i, p.j});
   std::vector<std::uint8_t> states;
   for (const auto s : d.frictional_states) states.push_back(static_cast<std::uint8_t>(s));
-  const auto& e = d.events;
-  const auto& t = d.time_split;
-  return {{"coordinates", blob(d.coordinates)},
-          {"frictional_pairs", blob(pairs)},
-          {"frictional_states", blob(states)},
-          {"springs", blob(d.springs)},
-          {"events",
-           {{"friction_on", e.friction_on},
-            {"friction_off", e.friction_off},
-            {"stick_to_slide", e.stick_to_slide},
-            {"slide_to_stick", e.slide_to_stick},
-            {"relayouts", e.relayouts}}},
-          {"time_split",
-           {{"neighbours", t.neighbours},
-            {"pair_terms", t.pair_terms},
-            {"friction", t.friction},
-            {"assembly", t.assembly},
-            {"factorize", t.factorize},
-            {"solve", t.solve},
-            {"events", t.events},
-            {"relayout", t.relayout}}},
+  return {{"coordinates", blob(d.coordinates)},    {"frictional_pairs", blob(pairs)},
+          {"frictional_states", blob(states)},     {"springs", blob(d.springs)},
+          {"events", to_json(d.events)},           {"time_split", to_json(d.time_split)},
           {"neighbour_builds", d.neighbour_builds}};
 }
 

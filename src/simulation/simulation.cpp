@@ -576,29 +576,17 @@ class Run {
     const double wall = wall_seconds();
     {
       const auto& t = system_.time_split();
-      summary["time_split"] = {{"neighbours", t.neighbours},
-                               {"pair_terms", t.pair_terms},
-                               {"friction", t.friction},
-                               {"assembly", t.assembly},
-                               {"factorize", t.factorize},
-                               {"solve", t.solve},
-                               {"events", t.events},
-                               {"relayout", t.relayout},
-                               {"checkpoints", checkpoint_seconds_},
-                               {"integrator_and_outputs", wall - t.total() - checkpoint_seconds_}};
+      summary["time_split"] = to_json(t);
+      summary["time_split"]["checkpoints"] = checkpoint_seconds_;
+      summary["time_split"]["integrator_and_outputs"] = wall - t.total() - checkpoint_seconds_;
     }
     if (system_.has_friction()) {
-      const auto& ev = system_.events();
-      summary["events"] = {{"friction_on", ev.friction_on},
-                           {"friction_off", ev.friction_off},
-                           {"stick_to_slide", ev.stick_to_slide},
-                           {"slide_to_stick", ev.slide_to_stick},
-                           {"relayouts", ev.relayouts},
-                           {"restarts", stats.restarts},
-                           {"root_function_evals", stats.root_evals},
-                           // Root functions depend on positions and springs only (no
-                           // velocities): locating an event costs no right-hand side.
-                           {"rhs_evals_locating_roots", 0}};
+      auto& ev = summary["events"] = to_json(system_.events());
+      ev["restarts"] = stats.restarts;
+      ev["root_function_evals"] = stats.root_evals;
+      // Root functions depend on positions and springs only (no velocities): locating an
+      // event costs no right-hand side.
+      ev["rhs_evals_locating_roots"] = 0;
     }
     summary["checkpoints"] = {{"written_by_this_process", checkpoints_},
                               {"last_strain", checkpoint_strain_},

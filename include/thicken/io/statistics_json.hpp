@@ -1,8 +1,9 @@
 #pragma once
-// The integrator's and the linear solver's counters as JSON: summary.json's "solver" and
-// "force_balance" entries, and the counters a checkpoint carries.
+// The counters of the integrator, the linear solver and the dynamics (events, time split) as
+// JSON: summary.json's entries, and the counters a checkpoint carries.
 #include <nlohmann/json.hpp>
 
+#include "thicken/dynamics/dynamics_snapshot.hpp"
 #include "thicken/dynamics/resistance_solver.hpp"
 #include "thicken/integrate/integrator.hpp"
 
@@ -30,6 +31,20 @@ inline nlohmann::json to_json(const ResistanceSolverStatistics& s) {
           {"factor_non_zeros", s.factor_non_zeros},
           {"factorize_seconds", s.factorize_seconds},
           {"solve_seconds", s.solve_seconds}};
+}
+
+inline nlohmann::json to_json(const FrictionEventCounts& e) {
+  return {{"friction_on", e.friction_on},
+          {"friction_off", e.friction_off},
+          {"stick_to_slide", e.stick_to_slide},
+          {"slide_to_stick", e.slide_to_stick},
+          {"relayouts", e.relayouts}};
+}
+
+inline nlohmann::json to_json(const DynamicsTimeSplit& t) {
+  return {{"neighbours", t.neighbours}, {"pair_terms", t.pair_terms}, {"friction", t.friction},
+          {"assembly", t.assembly},     {"factorize", t.factorize},   {"solve", t.solve},
+          {"events", t.events},         {"relayout", t.relayout}};
 }
 
 }  // namespace thicken
