@@ -4,7 +4,8 @@
 # (default 20), from its seed corpus fuzz/corpus/<target>/. Exits non-zero if any target finds a
 # crash, a hang (-timeout), a leak, too much memory (-rss_limit_mb) or an exception other than
 # InputError; the input is saved as BUILD_DIR/artifacts/<target>/crash-* (or timeout-*, oom-*),
-# and `BUILD_DIR/fuzz/<target>_fuzzer FILE` replays it (docs/reliability.md).
+# and `BUILD_DIR/fuzz/<target>_fuzzer FILE` replays it (docs/reliability.md). The seed is
+# FUZZ_SEED (default 1, so that CI is repeatable; 0 draws a random one for exploration).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds=${1:-20}
@@ -33,8 +34,9 @@ while read -r target; do
   artifacts="$build_dir/artifacts/$target"
   log="$build_dir/logs/$target.log"
   mkdir -p "$corpus" "$artifacts" "$(dirname "$log")"
+  # A fixed seed keeps the CI gate repeatable; FUZZ_SEED=0 (libFuzzer's "random") explores.
   options=(-max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1
-           -artifact_prefix="$artifacts/")
+           -seed="${FUZZ_SEED:-1}" -artifact_prefix="$artifacts/")
   [[ -f "fuzz/$target.dict" ]] && options+=(-dict="fuzz/$target.dict")
   echo "fuzz: $target for $seconds s"
   status=0

@@ -5,6 +5,7 @@
 
 #include <bit>
 #include <cerrno>
+#include <cmath>
 #include <cstring>
 #include <fstream>
 #include <sstream>
@@ -102,6 +103,18 @@ class Reader {
     if (!out.empty()) std::memcpy(out.data(), bytes.data(), bytes.size());
     return out;
   }
+  // Positions, springs and radii: a NaN or Inf there would only surface later as a failed run.
+  std::vector<double> finite_array(const char* key) const {
+    std::vector<double> out = array<double>(key);
+    for (const double x : out)
+      if (!std::isfinite(x)) fail(key, "finite values");
+    return out;
+  }
+  double finite_number(const char* key) const {
+    const double x = number(key);
+    if (!std::isfinite(x)) fail(key, "a finite number");
+    return x;
+  }
   const json& object() const { return j_; }
   [[noreturn]] void fail(const std::string& key, const std::string& allowed) const {
     throw InputError(name_ + ": checkpoint field " + path_ + key, "(damaged or missing)", allowed);
@@ -143,10 +156,10 @@ ResistanceSolverStatistics read_solver(const Reader& r) {
 
 DynamicsSnapshot read_dynamics(const Reader& r) {
   DynamicsSnapshot d;
-  d.coordinates = r.array<double>("coordinates");
+  d.coordinates = r.finite_array("coordinates");
   const auto pairs = r.array<std::uint32_t>("frictional_pairs");
   const auto states = r.array<std::uint8_t>("frictional_states");
-  d.springs = r.array<double>("springs");
+  d.springs = r.finite_array("springs");
   if (pairs.size() != 2 * states.size() || d.springs.size() != 3 * states.size())
     r.fail("frictional_pairs", "two indices, one state and three springs per contact");
   for (std::size_t k = 0; k < states.size(); ++k) {
@@ -262,14 +275,14 @@ Checkpoint decode_checkpoint(std::string_view bytes, const std::string& name) {
     c.scene_base_directory = scene.text("base_directory");
     c.initial_report = r.at("initial_report");
     const Reader conf = r.sub("configuration");
-    const auto radius = conf.array<double>("radius");
+    const auto radius = conf.finite_array("radius");
     const auto species = conf.array<std::uint8_t>("species");
     const double edge = conf.number("box_edge");
     if (!(edge > 0.0) || !std::isfinite(edge)) conf.fail("box_edge", "a finite length > 0");
     if (species.size() != radius.size()) conf.fail("species", "one per radius");
     c.configuration.box = LeesEdwardsBox(edge);
-    c.configuration.strain = conf.number("strain");
-    c.configuration.time = conf.number("time");
+    c.configuration.strain = conf.finite_number("strain");
+    c.configuration.time = conf.finite_number("time");
     c.dynamics = read_dynamics(r.sub("dynamics"));
     const std::vector<double>& y = c.dynamics.coordinates;
     if (y.size() != 3 * radius.size() + 1)
@@ -281,11 +294,11 @@ Checkpoint decode_checkpoint(std::string_view bytes, const std::string& name) {
                                     static_cast<Species>(species[i]));
     }
     const Reader d = r.sub("driver");
-    c.run_start_strain = d.number("run_start_strain");
+    c.run_start_strain = d.finite_number("run_start_strain");
     c.next_output = d.integer("next_output", 1);
     c.next_frame = d.number("next_frame");
     c.next_contact_snapshot = static_cast<std::size_t>(d.integer("next_contact_snapshot"));
-    c.last_output_time = d.number("last_output_time");
+    c.last_output_time = d.finite_number("last_output_time");
     const Reader samples = d.sub("window_samples");
     for (const auto& [column, values] : samples.object().items())
       c.window_samples[column] = samples.array<double>(column.c_str());

@@ -7,6 +7,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 #include "support/cli_runner.hpp"
@@ -123,6 +124,25 @@ TEST(CheckpointFile, RefusesAValidFileWithInconsistentContents) {
   c.configuration.box = LeesEdwardsBox(1.0);
   c.dynamics.springs.pop_back();
   EXPECT_NE(refusal(encode_checkpoint(c)).find("frictional_pairs"), std::string::npos);
+}
+
+// Found by the checkpoint fuzzer: a NaN coordinate passed the checks and would only have
+// surfaced as a failed run after the resume.
+TEST(CheckpointFile, RefusesNonFiniteCoordinatesSpringsAndTimes) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  Checkpoint c = example();
+  c.dynamics.coordinates[4] = nan;
+  EXPECT_NE(refusal(encode_checkpoint(c)).find("coordinates"), std::string::npos);
+  c = example();
+  c.dynamics.springs[2] = -inf;
+  EXPECT_NE(refusal(encode_checkpoint(c)).find("springs"), std::string::npos);
+  c = example();
+  c.configuration.time = inf;
+  EXPECT_NE(refusal(encode_checkpoint(c)).find("time"), std::string::npos);
+  c = example();
+  c.next_frame = inf;  // a run without trajectory frames: allowed
+  EXPECT_EQ(refusal(encode_checkpoint(c)), "(accepted)");
 }
 
 TEST(CheckpointFile, AFailedWriteKeepsThePreviousCheckpoint) {
