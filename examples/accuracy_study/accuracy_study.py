@@ -2,14 +2,18 @@
 """Accuracy study: error against cost for every integrator setting, from one starting configuration.
 
     /usr/bin/python3 examples/accuracy_study/accuracy_study.py SCENE.toml --out DIR
-        [--warmup 0.2] [--horizon 0.02] [--window 0] [--repeat 1] [--quick] [--thicken build/thicken]
+        [--warmup 0.2 | --start CONFIG.xyz] [--horizon 0.02] [--window 0] [--repeat 1] [--quick]
+        [--only LABEL,...] [--thicken build/thicken]
 
 1. A warm-up run of SCENE (strain --warmup) gives the starting configuration DIR/start.xyz
-   (springs start relaxed: the configuration carries positions only).
+   (springs start relaxed: the configuration carries positions only). --start uses a stored
+   configuration instead (one sheared to steady state, so that the study starts in it).
 2. Every setting shears that configuration by --horizon (short-horizon trajectory error) and, if
    --window > 0, by --window as well (steady-state observable error): CVODE BDF and Adams over rtol,
    the restart policies, and the fixed-step baseline (Euler, midpoint) over disp_max. The
-   reference is BDF at the tightest rtol.
+   reference is BDF at the tightest rtol. --only keeps the settings whose labels start with one
+   of the given prefixes (the reference always runs). The window runs skip `every_event`, which
+   costs hundreds of times the default on friction scenes.
 3. Errors: position_rms (RMS over particles of the distance to the reference at the horizon, in
    a), stress_rms (RMS difference of the eta_r history over the horizon, relative to the
    reference's mean; under stress control sigma_xz is fixed and the rate carries the error), and over the window |eta_r - eta_r_ref| and |f - f_ref| with their standard
@@ -132,18 +136,26 @@ def main():
     p.add_argument("--window", type=float, default=0.0)
     p.add_argument("--repeat", type=int, default=1)
     p.add_argument("--quick", action="store_true", help="fewer settings")
+    p.add_argument("--start", help="a stored starting configuration instead of the warm-up")
+    p.add_argument("--only", help="comma-separated label prefixes of the settings to run")
     a = p.parse_args()
     with open(a.scene) as f:
         base = f.read()
     os.makedirs(a.out, exist_ok=True)
     start = os.path.abspath(os.path.join(a.out, "start.xyz"))
+    if a.start:
+        shutil.copy(a.start, start)
     if not os.path.exists(start):
         print(f"warm-up: strain {a.warmup}", flush=True)
         out, _ = run(a.thicken, scene_with(base, None, {"method": '"bdf"', "rtol": "1e-6"},
                                            a.warmup, a.warmup / 10), os.path.join(a.out, "warmup"))
         shutil.copy(os.path.join(out, "final.xyz"), start)
     rows, ref = [], None
-    for label, keys in settings(a.quick):
+    chosen = settings(a.quick)
+    if a.only:
+        prefixes = a.only.split(",")
+        chosen = chosen[:1] + [c for c in chosen[1:] if c[0].startswith(tuple(prefixes))]
+    for label, keys in chosen:
         d = os.path.join(a.out, label.replace(" ", "_"))
         walls = []
         for _ in range(a.repeat):
@@ -165,9 +177,11 @@ def main():
             m = statistics.mean(ref["eta"])
             row["stress_rms"] = math.sqrt(statistics.mean(
                 [(x - y) ** 2 for x, y in zip(eta, ref["eta"])])) / m
-        if a.window > 0:
+        if a.window > 0 and "every_event" not in label:
             _, w = run(a.thicken, scene_with(base, start, keys, a.window, a.window / 100),
                        d + "_window")
+            row["window_wall_seconds"] = w["wall_seconds"]
+            row["window_rhs_evals"] = w["solver"]["rhs_evals"]
             for key in ("eta_r", "f"):
                 if key in w:
                     row[key] = w[key]["mean"]
@@ -211,6 +225,28 @@ def main():
     for ext in ("png", "svg"):
         fig.savefig(os.path.join(a.out, f"work_precision.{ext}"), dpi=150)
     print(f"wrote {os.path.join(a.out, 'work_precision.png')}")
+    if a.window <= 0 or "eta_r" not in rows[0]:
+        return
+    # Steady-state observables: the error of the window means, against the window's cost, with
+    # the reference's standard error as the floor below which differences are noise.
+    fig, axes = plt.subplots(1, 2, figsize=(10, 4))
+    for name, rs in families.items():
+        rs = [r for r in rs if "eta_r_error" in r]
+        if not rs:
+            continue
+        for ax, key in zip(axes, ("eta_r", "f")):
+            ax.plot([r["window_wall_seconds"] for r in rs],
+                    [max(r[key + "_error"] / rows[0][key], 1e-6) for r in rs], "o-", label=name)
+    for ax, key in zip(axes, ("eta_r", "f")):
+        ax.axhline(rows[0][key + "_sem"] / rows[0][key], color="k", ls=":",
+                   label="reference's sem")
+        ax.set(xscale="log", yscale="log", xlabel="wall seconds of the window run",
+               ylabel=f"relative error of mean {key} over strain {a.window:g}")
+        ax.legend(fontsize=7)
+    fig.tight_layout()
+    for ext in ("png", "svg"):
+        fig.savefig(os.path.join(a.out, f"work_precision_window.{ext}"), dpi=150)
+    print(f"wrote {os.path.join(a.out, 'work_precision_window.png')}")
 
 
 if __name__ == "__main__":

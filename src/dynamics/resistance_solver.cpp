@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "thicken/core/error.hpp"
+#include "thicken/dynamics/block_ldlt.hpp"
 
 namespace thicken {
 namespace {
@@ -89,15 +90,27 @@ class DirectSolver final : public ResistanceSolver {
 // transposed access: 1.75x faster solves than multiplying the stored upper triangle.
 class ConjugateGradient final : public ResistanceSolver {
  public:
-  explicit ConjugateGradient(const ForceBalanceSettings& s) : settings_(s) {}
+  explicit ConjugateGradient(const ForceBalanceSettings& s)
+      : settings_(s), lagged_(s.cg_preconditioner == CgPreconditioner::lagged_ldlt) {}
   std::string_view name() const override { return "cg"; }
 
   void factorize(const ResistanceMatrix& r) override {
     const auto t0 = Clock::now();
     const std::size_t n = r.particles();
-    inverse_diagonal_.resize(n);
-    for (std::size_t p = 0; p < n; ++p)
-      inverse_diagonal_[p] = r.diagonal()[p].llt().solve(Mat6::Identity());
+    if (lagged_) {
+      // Refactorise only when the factor has aged: the last main solve needed too many
+      // iterations, or there is none for this size yet.
+      if (factor_.particles() != n || last_main_iterations_ > settings_.cg_refresh_iterations) {
+        factor_.compute(r);
+        ++stats_.symbolic_analyses;
+        stats_.factor_non_zeros = 36 * (2 * factor_.factor_blocks() + n);
+        last_main_iterations_ = 0;
+      }
+    } else {
+      inverse_diagonal_.resize(n);
+      for (std::size_t p = 0; p < n; ++p)
+        inverse_diagonal_[p] = r.diagonal()[p].llt().solve(Mat6::Identity());
+    }
     // Block rows: count, prefix sum, fill.
     row_begin_.assign(n + 1, 0);
     for (std::size_t p = 0; p < n; ++p) row_begin_[p + 1] = 1;
@@ -124,7 +137,11 @@ class ConjugateGradient final : public ResistanceSolver {
     stats_.factorize_seconds += seconds_since(t0);
   }
 
-  void forget_history() override { last_.clear(); }
+  // The factor goes too: a resumed run refactorises at its first solve, and so must the original.
+  void forget_history() override {
+    last_.clear();
+    factor_ = BlockLdlt();
+  }
 
   void solve(const Eigen::VectorXd& b, Eigen::VectorXd& x, int slot) override {
     iterate(b, x, slot, settings_.cg_tolerance);
@@ -174,6 +191,7 @@ class ConjugateGradient final : public ResistanceSolver {
       rz = rz_new;
     }
     stats_.cg_iterations += it;
+    if (tolerance == settings_.cg_tolerance) last_main_iterations_ = it;
     ++stats_.solves;
     stats_.solve_seconds += seconds_since(t0);
   }
@@ -181,7 +199,7 @@ class ConjugateGradient final : public ResistanceSolver {
  private:
   void multiply(const Eigen::VectorXd& x, Eigen::VectorXd& y) const {
     y.resize(x.size());
-    for (std::size_t p = 0; p < inverse_diagonal_.size(); ++p) {
+    for (std::size_t p = 0; p + 1 < row_begin_.size(); ++p) {
       Vec6 acc = Vec6::Zero();
       for (std::size_t k = row_begin_[p]; k < row_begin_[p + 1]; ++k)
         acc.noalias() += block_[k] * x.segment<6>(6 * column_[k]);
@@ -189,12 +207,16 @@ class ConjugateGradient final : public ResistanceSolver {
     }
   }
   void precondition(const Eigen::VectorXd& r, Eigen::VectorXd& z) const {
+    if (lagged_) return factor_.apply(r, z);
     z.resize(r.size());
     for (std::size_t p = 0; p < inverse_diagonal_.size(); ++p)
       z.segment<6>(6 * p).noalias() = inverse_diagonal_[p] * r.segment<6>(6 * p);
   }
 
   ForceBalanceSettings settings_;
+  bool lagged_;
+  BlockLdlt factor_;
+  int last_main_iterations_ = 0;
   std::vector<Mat6> inverse_diagonal_;
   std::vector<std::size_t> row_begin_, fill_;
   std::vector<std::uint32_t> column_;
@@ -215,6 +237,10 @@ std::string_view linear_solver_name(LinearSolverKind kind) {
       return "cg";
   }
   return "unknown";
+}
+
+std::string_view cg_preconditioner_name(CgPreconditioner kind) {
+  return kind == CgPreconditioner::lagged_ldlt ? "lagged_ldlt" : "block_jacobi";
 }
 
 std::unique_ptr<ResistanceSolver> make_resistance_solver(const ForceBalanceSettings& settings) {

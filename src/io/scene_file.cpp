@@ -367,6 +367,11 @@ constexpr std::array<std::pair<std::string_view, LinearSolverKind>, 3> linear_so
     {"cg", LinearSolverKind::cg},
 }};
 
+constexpr std::array<std::pair<std::string_view, CgPreconditioner>, 2> cg_preconditioner_names = {{
+    {"block_jacobi", CgPreconditioner::block_jacobi},
+    {"lagged_ldlt", CgPreconditioner::lagged_ldlt},
+}};
+
 constexpr std::array<std::pair<std::string_view, IntegrationMethod>, 4> method_names = {{
     {"bdf", IntegrationMethod::bdf},
     {"adams", IntegrationMethod::adams},
@@ -546,7 +551,8 @@ IntegratorSettings parse_integrator(const TableReader& top) {
 
 ForceBalanceSettings parse_force_balance(const TableReader& top) {
   const auto t = top.table("force_balance",
-                           {"solver", "cg_tolerance", "cg_probe_tolerance", "cg_max_iterations"});
+                           {"solver", "cg_tolerance", "cg_probe_tolerance", "cg_max_iterations",
+                            "cg_preconditioner", "cg_refresh_iterations"});
   ForceBalanceSettings s;
   s.cg_probe_tolerance = 0.0;  // not given: parse_scene derives it from rtol
   if (!t) return s;
@@ -554,6 +560,10 @@ ForceBalanceSettings parse_force_balance(const TableReader& top) {
   s.cg_tolerance = t->get<double>("cg_tolerance", number(open(0.0, 1.0)), s.cg_tolerance);
   s.cg_probe_tolerance = t->get<double>("cg_probe_tolerance", number(open(0.0, 1.0)), 0.0);
   s.cg_max_iterations = t->get<int>("cg_max_iterations", integer(at_least(1)), s.cg_max_iterations);
+  s.cg_preconditioner =
+      get_choice(*t, "cg_preconditioner", cg_preconditioner_names, s.cg_preconditioner);
+  s.cg_refresh_iterations =
+      t->get<int>("cg_refresh_iterations", integer(at_least(1)), s.cg_refresh_iterations);
   return s;
 }
 
@@ -714,7 +724,10 @@ nlohmann::json to_json(const RunSetup& setup) {
        {{"solver", std::string(linear_solver_name(setup.force_balance.solver))},
         {"cg_tolerance", setup.force_balance.cg_tolerance},
         {"cg_probe_tolerance", setup.force_balance.cg_probe_tolerance},
-        {"cg_max_iterations", setup.force_balance.cg_max_iterations}}},
+        {"cg_max_iterations", setup.force_balance.cg_max_iterations},
+        {"cg_preconditioner",
+         std::string(cg_preconditioner_name(setup.force_balance.cg_preconditioner))},
+        {"cg_refresh_iterations", setup.force_balance.cg_refresh_iterations}}},
       {"run",
        {{"strain", setup.strain},
         {"output_interval", setup.output.interval},

@@ -16,6 +16,11 @@
 namespace thicken {
 
 enum class LinearSolverKind { ldlt, cholmod, cg };
+// CG's preconditioner: the 6x6 diagonal blocks of the current matrix, or an exact block LDL^T
+// of an earlier matrix (dynamics/block_ldlt.hpp), refactorised only when a solve needs more than
+// cg_refresh_iterations: R drifts slowly, so the factor of a matrix hundreds of right-hand sides
+// old still brings CG to 1e-8 in about five iterations (docs/performance.md, "Preconditioners").
+enum class CgPreconditioner { block_jacobi, lagged_ldlt };
 
 struct ForceBalanceSettings {
   LinearSolverKind solver = LinearSolverKind::cg;  // fastest measured (docs/performance.md)
@@ -25,7 +30,9 @@ struct ForceBalanceSettings {
   // below rtol keeps J v accurate. In (0, 1). Scene files default it to
   // max(cg_tolerance, 0.01 rtol) (io/scene_file); here it equals cg_tolerance.
   double cg_probe_tolerance = 1e-8;
-  int cg_max_iterations = 10000;  // >= 1
+  int cg_max_iterations = 10000;                                       // >= 1
+  CgPreconditioner cg_preconditioner = CgPreconditioner::lagged_ldlt;  // 1.7x (performance.md)
+  int cg_refresh_iterations = 10;  // lagged_ldlt: refactorise after a main solve took more, >= 1
 };
 
 struct ResistanceSolverStatistics {
@@ -66,5 +73,6 @@ class ResistanceSolver {
 
 std::unique_ptr<ResistanceSolver> make_resistance_solver(const ForceBalanceSettings& settings);
 std::string_view linear_solver_name(LinearSolverKind kind);
+std::string_view cg_preconditioner_name(CgPreconditioner kind);
 
 }  // namespace thicken

@@ -4,6 +4,7 @@
 
 #include <Eigen/Dense>
 
+#include "support/resistance_fixture.hpp"
 #include "thicken/core/units.hpp"
 #include "thicken/dynamics/contributions.hpp"
 #include "thicken/dynamics/resistance_matrix.hpp"
@@ -16,49 +17,6 @@
 
 namespace thicken {
 namespace {
-
-Configuration dense_configuration(int count, double size_ratio, std::uint64_t seed) {
-  GeneratedParticles g;
-  g.count = count;
-  g.volume_fraction = 0.55;
-  g.size_ratio = size_ratio;
-  g.small_fraction = 0.5;
-  g.seed = seed;
-  return generate_configuration(g);
-}
-
-// R_FU of a configuration with drag and lubrication, as the dynamics assembles it.
-ResistanceMatrix assemble(const Configuration& c, double strain) {
-  const Lubrication lub(LubricationParams{});
-  const InteractionTerm* terms[] = {&lub};
-  NeighbourList list(NeighbourSettings{0.5},
-                     [&](double ai, double aj) { return lub.range(ai, aj); });
-  list.build(c.particles.position, c.particles.radius, c.box, strain);
-  Contributions out;
-  out.reset(c.particles.size(), 1);
-  accumulate_pair_forces(
-      terms, list.pairs(),
-      {c.particles.position, c.particles.radius, c.particles.species, &c.box, strain}, false, out);
-  std::vector<double> t(c.particles.size(), 0.0), r(c.particles.size(), 0.0);
-  StokesDrag().add_diagonal_resistance(c.particles.radius, t, r);
-  ResistanceMatrix m;
-  m.reset(t, r);
-  for (const auto& h : out.hydrodynamics) m.add_pair(h.i, h.j, h.resistance);
-  return m;
-}
-
-Eigen::MatrixXd dense(const ResistanceMatrix& m) {
-  const auto n = static_cast<Eigen::Index>(m.dimension());
-  Eigen::MatrixXd d(n, n);
-  Eigen::VectorXd e = Eigen::VectorXd::Zero(n), col;
-  for (Eigen::Index k = 0; k < n; ++k) {
-    e[k] = 1.0;
-    m.multiply(e, col);
-    d.col(k) = col;
-    e[k] = 0.0;
-  }
-  return d;
-}
 
 TEST(ForceBalance, ResistanceIsSymmetricPositiveDefiniteOnDenseConfigurations) {
   for (std::uint64_t seed : {1u, 2u, 3u}) {
@@ -84,9 +42,14 @@ TEST(ForceBalance, LinearSolversAgreeWithADenseSolve) {
   const Eigen::MatrixXd d = dense(m);
   const Eigen::VectorXd b = Eigen::VectorXd::Random(d.rows());
   const Eigen::VectorXd reference = d.llt().solve(b);
-  for (auto kind : {LinearSolverKind::ldlt, LinearSolverKind::cholmod, LinearSolverKind::cg}) {
+  for (auto [kind, preconditioner] :
+       {std::pair{LinearSolverKind::ldlt, CgPreconditioner::block_jacobi},
+        std::pair{LinearSolverKind::cholmod, CgPreconditioner::block_jacobi},
+        std::pair{LinearSolverKind::cg, CgPreconditioner::block_jacobi},
+        std::pair{LinearSolverKind::cg, CgPreconditioner::lagged_ldlt}}) {
     ForceBalanceSettings s;
     s.solver = kind;
+    s.cg_preconditioner = preconditioner;
     s.cg_tolerance = 1e-12;
     auto solver = make_resistance_solver(s);
     solver->factorize(m);
@@ -107,6 +70,8 @@ TEST(ForceBalance, ProbeSolvesMeetTheirLooserToleranceAndLeaveTheMainSolvesAlone
   ForceBalanceSettings s;
   s.solver = LinearSolverKind::cg;
   s.cg_probe_tolerance = 1e-4;
+  // The block diagonal: with the (fresh, exact) factor one iteration would meet any tolerance.
+  s.cg_preconditioner = CgPreconditioner::block_jacobi;
   auto with_probes = make_resistance_solver(s);
   auto without = make_resistance_solver(s);
   with_probes->factorize(m);

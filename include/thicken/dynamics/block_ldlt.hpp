@@ -1,0 +1,39 @@
+#pragma once
+// Exact LDL^T of R_FU in 6x6 blocks: L unit lower block triangular, D block diagonal, in an
+// approximate-minimum-degree ordering of the particles. Kept in blocks so that its triangular
+// solves run the same vectorised 6x6 kernel as CG's matrix product: a solve costs about three
+// matrix products. Used as CG's preconditioner, factorised rarely and reused while the
+// configuration drifts (dynamics/resistance_solver.cpp, docs/performance.md "Preconditioners").
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "thicken/dynamics/resistance_matrix.hpp"
+
+namespace thicken {
+
+class BlockLdlt {
+ public:
+  // Orders, analyses and factorises r. Throws Error if a pivot block is not positive definite
+  // (R is symmetric positive definite, so only a broken matrix gets there).
+  void compute(const ResistanceMatrix& r);
+  // z = (L D L^T)^-1 x in the original particle order. z must not alias x.
+  void apply(const Eigen::VectorXd& x, Eigen::VectorXd& z) const;
+  std::size_t particles() const { return n_; }
+  std::size_t factor_blocks() const { return column_.size(); }  // off-diagonal blocks of L
+
+ private:
+  void analyse(const ResistanceMatrix& r);
+
+  std::size_t n_ = 0;
+  std::vector<std::uint32_t> old_of_new_, new_of_old_;
+  std::vector<std::size_t> row_begin_;  // row i of L: entries row_begin_[i] .. row_begin_[i+1]
+  std::vector<std::uint32_t> column_;   // increasing within a row, all < i
+  std::vector<Mat6> l_;                 // L's blocks (R's blocks while factorising)
+  std::vector<Mat6> d_, d_inverse_;     // pivot blocks and their inverses
+  mutable Eigen::VectorXd work_;
+};
+
+}  // namespace thicken

@@ -1,0 +1,91 @@
+// The block LDL^T of R_FU (dynamics/block_ldlt): an exact solve on dense random configurations,
+// a clear refusal of a matrix that is not positive definite, and, as CG's lagged preconditioner,
+// exact in no iterations when fresh, a few when the configuration has drifted, and refactorised
+// once a solve needs more than cg_refresh_iterations.
+#include "thicken/dynamics/block_ldlt.hpp"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "support/resistance_fixture.hpp"
+#include "thicken/core/error.hpp"
+#include "thicken/dynamics/resistance_solver.hpp"
+
+namespace thicken {
+namespace {
+
+TEST(BlockLdlt, SolvesExactlyOnDenseConfigurations) {
+  for (std::uint64_t seed : {1u, 2u, 3u}) {
+    const Configuration c = dense_configuration(150, 0.5, seed);
+    const ResistanceMatrix m = assemble(c, 0.31 * static_cast<double>(seed));
+    const Eigen::MatrixXd d = dense(m);
+    BlockLdlt f;
+    f.compute(m);
+    // Fill-in: L has more blocks than R's lower triangle, or the factorisation was incomplete.
+    EXPECT_GT(f.factor_blocks(), m.off_diagonal().size());
+    const Eigen::VectorXd b = Eigen::VectorXd::Random(d.rows());
+    Eigen::VectorXd x;
+    f.apply(b, x);
+    EXPECT_LT((d * x - b).norm(), 1e-12 * b.norm()) << "seed " << seed;
+  }
+}
+
+TEST(BlockLdlt, RefusesAMatrixThatIsNotPositiveDefinite) {
+  ResistanceMatrix broken;
+  std::vector<double> t(40, 1.0), r(40, 1.0);
+  t[7] = -1.0;
+  broken.reset(t, r);
+  BlockLdlt f;
+  EXPECT_THROW(f.compute(broken), Error);
+}
+
+Configuration moved(Configuration c, double amplitude, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-amplitude, amplitude);
+  for (auto& p : c.particles.position) p += Vec3(u(rng), u(rng), u(rng));
+  return c;
+}
+
+TEST(BlockLdlt, AsLaggedPreconditionerItIsReusedWhileItWorksAndRefreshedWhenItDoesNot) {
+  const Configuration c = dense_configuration(150, 0.5, 5);
+  ForceBalanceSettings s;
+  s.cg_preconditioner = CgPreconditioner::lagged_ldlt;
+  s.cg_refresh_iterations = 10;
+  auto solver = make_resistance_solver(s);
+  const Eigen::VectorXd b = Eigen::VectorXd::Random(6 * 150);
+  Eigen::VectorXd x;
+
+  const ResistanceMatrix m0 = assemble(c, 0.2);
+  solver->factorize(m0);
+  solver->solve(b, x);
+  EXPECT_LT((dense(m0) * x - b).norm(), 1e-8 * b.norm());
+  EXPECT_LE(solver->statistics().cg_iterations, 1);  // the fresh factor is the inverse
+  EXPECT_EQ(solver->statistics().symbolic_analyses, 1);
+
+  // Every particle moved at random by up to 1e-4 a (more than a step moves close pairs relative
+  // to each other): the old factor still does it, in a few iterations, without refactorising.
+  const ResistanceMatrix m1 = assemble(moved(c, 1e-4, 1), 0.2);
+  solver->factorize(m1);
+  solver->solve(b, x);
+  EXPECT_LT((dense(m1) * x - b).norm(), 1e-8 * b.norm());
+  EXPECT_LE(solver->statistics().cg_iterations, 1 + 10);
+  EXPECT_EQ(solver->statistics().symbolic_analyses, 1);
+
+  // Another configuration: correct still, but slow, so the next matrix is factorised afresh.
+  const ResistanceMatrix m2 = assemble(dense_configuration(150, 0.5, 6), 0.2);
+  solver->factorize(m2);
+  const long before = solver->statistics().cg_iterations;
+  solver->solve(b, x);
+  EXPECT_LT((dense(m2) * x - b).norm(), 1e-8 * b.norm());
+  EXPECT_GT(solver->statistics().cg_iterations - before, 10);
+  solver->factorize(m2);
+  EXPECT_EQ(solver->statistics().symbolic_analyses, 2);
+  // forget_history drops the factor: a resumed run refactorises where the original did.
+  solver->forget_history();
+  solver->factorize(m2);
+  EXPECT_EQ(solver->statistics().symbolic_analyses, 3);
+}
+
+}  // namespace
+}  // namespace thicken
