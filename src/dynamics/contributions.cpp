@@ -18,7 +18,7 @@ void Contributions::reset(std::size_t particles, std::size_t pair_terms) {
 
 void accumulate_pair_forces(std::span<const InteractionTerm* const> pair_terms,
                             std::span<const NeighbourPair> pairs, const PairInputs& in,
-                            bool want_virial, Contributions& out) {
+                            bool want_virial, Contributions& out, bool skip_resistance) {
   PairGeometry g;
   for (const NeighbourPair& p : pairs) {
     g.i = p.i;
@@ -43,6 +43,7 @@ void accumulate_pair_forces(std::span<const InteractionTerm* const> pair_terms,
     for (std::size_t k = 0; k < pair_terms.size(); ++k) {
       if (!(g.gap < pair_terms[k]->range(g.radius_i, g.radius_j))) continue;
       if (pair_terms[k]->has_pair_resistance()) {
+        if (skip_resistance) continue;
         pair_terms[k]->pair_hydrodynamics(g, out.hydrodynamics.emplace_back());
         out.hydrodynamics_term.push_back(static_cast<std::uint32_t>(k));
         continue;

@@ -85,6 +85,7 @@ SuspensionDynamics::SuspensionDynamics(const Configuration& initial, const Contr
       throw InputError("terms.stokes_drag", "(missing)",
                        "present: the force balance (M3) needs a resistance on every particle");
   if (has_resistance_) solver_ = make_resistance_solver(force_balance);
+  freeze_probe_resistance_ = force_balance.freeze_probe_resistance;
   shear_rate_ = control_values(control_).shear_rate;
   velocity_.setZero(6 * static_cast<Eigen::Index>(particles_.size()));
   neighbours_.build(particles_.position, particles_.radius, box_, strain0_);
@@ -235,7 +236,7 @@ void SuspensionDynamics::evaluate(std::span<const double> y, bool want_stress) {
     contributions_.reset(particles_.size(), pair_terms_.size());
     const PairInputs in{r, particles_.radius, particles_.species, &box_, gamma};
     accumulate_pair_forces(pair_terms_, neighbours_.pairs(), in,
-                           want_stress || is_stress_controlled(), contributions_);
+                           want_stress || is_stress_controlled(), contributions_, frozen_);
   }
   // A trial state beyond the slots' skin: CVODE retries with a smaller step.
   if (friction_ && slot_list_.needs_rebuild(r, gamma))
@@ -243,7 +244,10 @@ void SuspensionDynamics::evaluate(std::span<const double> y, bool want_stress) {
                            std::to_string(gamma) + " (a step moved particles past the skin)");
   add_friction_forces(y);
   if (has_resistance_) {
-    solve_hydrodynamic();
+    if (frozen_)
+      solve_hydrodynamic_frozen();
+    else
+      solve_hydrodynamic();
     return;
   }
   // Drag only: the force balance is diagonal (M3.1).
@@ -292,9 +296,14 @@ void SuspensionDynamics::solve_hydrodynamic() {
   timer.emplace(time_.factorize);
   solver_->factorize(resistance_);
   timer.emplace(time_.solve);
+  // Any evaluation here replaces the matrix of the probes' base; rhs() validates a new base once
+  // its evaluation is complete.
+  base_.valid = false;
   if (!is_stress_controlled()) {
+    if (!probing_) base_.forcing_contact = forcing_contact_;
     forcing_contact_.noalias() += shear_rate_ * forcing_strain_;
     solve(forcing_contact_, velocity_, 0);
+    if (!probing_) base_.velocity = velocity_;
     return;
   }
   // Stress control (M8): U = gamma_dot (U_inf + dU_E) + dU_C, sigma_xz = gamma_dot S_H + S_C.
@@ -323,6 +332,42 @@ void SuspensionDynamics::solve_hydrodynamic() {
   const double s_c = (contact_xz - forcing_strain_.dot(velocity_contact_)) / volume;
   shear_rate_ = (control_values(control_).stress - s_c) / s_h;
   velocity_ = shear_rate_ * velocity_strain_ + velocity_contact_;
+  if (!probing_) {
+    base_.forcing_contact = forcing_contact_;
+    base_.velocity_contact = velocity_contact_;
+    base_.velocity_strain = velocity_strain_;
+    base_.forcing_strain = forcing_strain_;
+    base_.strain_coefficient = s_h;
+  }
+}
+
+void SuspensionDynamics::solve_hydrodynamic_frozen() {
+  const auto n6 = 6 * static_cast<Eigen::Index>(particles_.size());
+  const ScopedTimer timer(time_.solve);
+  force_change_.resize(n6);
+  for (std::size_t i = 0; i < particles_.size(); ++i) {
+    force_change_.segment<3>(6 * i) = contributions_.force[i];
+    force_change_.segment<3>(6 * i + 3) = contributions_.torque[i];
+  }
+  if (!is_stress_controlled()) {  // the rate is fixed, and so is its forcing
+    force_change_ -= base_.forcing_contact;
+    solver_->solve_probe(force_change_, velocity_change_, 2);  // slot 2: always from M^-1 b
+    velocity_ = base_.velocity + velocity_change_;
+    return;
+  }
+  force_change_ -= base_.forcing_contact;
+  solver_->solve_probe(force_change_, velocity_change_, 2);
+  velocity_contact_ = base_.velocity_contact + velocity_change_;
+  double contact_xz = 0.0;
+  for (std::size_t k = 0; k < pair_terms_.size(); ++k) {
+    if (pair_terms_[k]->has_pair_resistance()) continue;
+    const Mat3& w = contributions_.virial[k];
+    contact_xz += 0.5 * (w(0, 2) + w(2, 0));
+  }
+  contact_xz += 0.5 * (friction_virial_(0, 2) + friction_virial_(2, 0));
+  const double s_c = (contact_xz - base_.forcing_strain.dot(velocity_contact_)) / box_.volume();
+  shear_rate_ = (control_values(control_).stress - s_c) / base_.strain_coefficient;
+  velocity_ = shear_rate_ * base_.velocity_strain + velocity_contact_;
 }
 
 namespace {
@@ -349,9 +394,13 @@ void require_finite(std::span<const double> v, std::size_t particles, const char
 
 }  // namespace
 
-void SuspensionDynamics::rhs(double, std::span<const double> y, std::span<double> ydot) {
+void SuspensionDynamics::rhs(double t, std::span<const double> y, std::span<double> ydot) {
   require_finite(y, particles_.size(), "the state", y[strain_index()]);
   write_rates(y, ydot);
+  if (!probing_ && has_resistance_) {  // a complete main evaluation: the probes' new base
+    base_.valid = true;
+    base_.time = t;
+  }
   if (strain(y) >= nan_from_strain_) ydot[0] = std::numeric_limits<double>::quiet_NaN();
   require_finite(ydot, particles_.size(), "the right-hand side (a velocity or rate)", strain(y));
 }
@@ -359,9 +408,14 @@ void SuspensionDynamics::rhs(double, std::span<const double> y, std::span<double
 void SuspensionDynamics::jacobian_rhs(double t, std::span<const double> y, std::span<double> ydot) {
   struct Probing {
     bool& flag;
-    explicit Probing(bool& f) : flag(f) { flag = true; }
-    ~Probing() { flag = false; }
-  } probing(probing_);
+    bool& frozen;
+    Probing(bool& f, bool& z, bool freeze) : flag(f), frozen(z) {
+      flag = true;
+      frozen = freeze;
+    }
+    ~Probing() { flag = frozen = false; }
+  } probing(probing_, frozen_,
+            freeze_probe_resistance_ && has_resistance_ && base_.valid && base_.time == t);
   rhs(t, y, ydot);
 }
 
@@ -593,6 +647,7 @@ std::vector<double> SuspensionDynamics::restore(const DynamicsSnapshot& snapshot
   neighbour_builds_before_ =
       snapshot.neighbour_builds + 1 - static_cast<long>(neighbours_.build_count());
   if (solver_) solver_->forget_history();
+  base_.valid = false;
   events_ = snapshot.events;
   time_ = snapshot.time_split;
   if (!friction_) return y;

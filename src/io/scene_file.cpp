@@ -114,6 +114,10 @@ Rule<std::string> one_of(std::vector<std::string_view> choices) {
           std::move(allowed)};
 }
 
+Rule<bool> boolean() {
+  return {[](const bool&) { return true; }, "true or false"};
+}
+
 Rule<std::string> non_empty_path() {
   return {[](const std::string& s) { return !s.empty(); }, "a non-empty path (a string)"};
 }
@@ -550,9 +554,9 @@ IntegratorSettings parse_integrator(const TableReader& top) {
 }
 
 ForceBalanceSettings parse_force_balance(const TableReader& top) {
-  const auto t = top.table("force_balance",
-                           {"solver", "cg_tolerance", "cg_probe_tolerance", "cg_max_iterations",
-                            "cg_preconditioner", "cg_refresh_iterations"});
+  const auto t = top.table(
+      "force_balance", {"solver", "cg_tolerance", "cg_probe_tolerance", "cg_max_iterations",
+                        "cg_preconditioner", "cg_refresh_iterations", "freeze_probe_resistance"});
   ForceBalanceSettings s;
   s.cg_probe_tolerance = 0.0;  // not given: parse_scene derives it from rtol
   if (!t) return s;
@@ -564,6 +568,8 @@ ForceBalanceSettings parse_force_balance(const TableReader& top) {
       get_choice(*t, "cg_preconditioner", cg_preconditioner_names, s.cg_preconditioner);
   s.cg_refresh_iterations =
       t->get<int>("cg_refresh_iterations", integer(at_least(1)), s.cg_refresh_iterations);
+  s.freeze_probe_resistance =
+      t->get<bool>("freeze_probe_resistance", boolean(), s.freeze_probe_resistance);
   return s;
 }
 
@@ -727,7 +733,8 @@ nlohmann::json to_json(const RunSetup& setup) {
         {"cg_max_iterations", setup.force_balance.cg_max_iterations},
         {"cg_preconditioner",
          std::string(cg_preconditioner_name(setup.force_balance.cg_preconditioner))},
-        {"cg_refresh_iterations", setup.force_balance.cg_refresh_iterations}}},
+        {"cg_refresh_iterations", setup.force_balance.cg_refresh_iterations},
+        {"freeze_probe_resistance", setup.force_balance.freeze_probe_resistance}}},
       {"run",
        {{"strain", setup.strain},
         {"output_interval", setup.output.interval},

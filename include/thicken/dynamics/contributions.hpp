@@ -40,9 +40,10 @@ struct PairInputs {
 };
 
 // Accumulates into out (call out.reset first). When want_virial is false the virial is skipped.
-// Resistance terms (lubrication) add their pair hydrodynamics instead of a force.
+// Resistance terms (lubrication) add their pair hydrodynamics instead of a force, unless
+// skip_resistance (a Jacobian probe with the resistance frozen needs the forces only).
 void accumulate_pair_forces(std::span<const InteractionTerm* const> pair_terms,
                             std::span<const NeighbourPair> pairs, const PairInputs& in,
-                            bool want_virial, Contributions& out);
+                            bool want_virial, Contributions& out, bool skip_resistance = false);
 
 }  // namespace thicken

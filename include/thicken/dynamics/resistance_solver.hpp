@@ -33,6 +33,12 @@ struct ForceBalanceSettings {
   int cg_max_iterations = 10000;                                       // >= 1
   CgPreconditioner cg_preconditioner = CgPreconditioner::lagged_ldlt;  // 1.7x (performance.md)
   int cg_refresh_iterations = 10;  // lagged_ldlt: refactorise after a main solve took more, >= 1
+  // CVODE's Jacobian probes around a state y keep y's resistance (R_FU, R_FE and the stresslet
+  // parts) and solve only for the change of the contact and spring forces: J v then lacks the
+  // derivative of R along v, a small term beside the contacts' stiffness, and a probe costs one
+  // solve from a near-exact start instead of two plus the lubrication pass (docs/performance.md).
+  // false: probes evaluate the full right-hand side.
+  bool freeze_probe_resistance = true;
 };
 
 struct ResistanceSolverStatistics {

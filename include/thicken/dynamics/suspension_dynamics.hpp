@@ -123,6 +123,8 @@ class SuspensionDynamics final : public OdeSystem {
   void evaluate(std::span<const double> y, bool want_stress);
   void write_rates(std::span<const double> y, std::span<double> ydot);
   void solve_hydrodynamic();
+  // A probe with the resistance of the last main evaluation (ForceBalanceSettings).
+  void solve_hydrodynamic_frozen();
   void solve(const Eigen::VectorXd& b, Eigen::VectorXd& x, int slot) {
     if (probing_)
       solver_->solve_probe(b, x, slot);
@@ -171,6 +173,17 @@ class SuspensionDynamics final : public OdeSystem {
   double nan_from_strain_ = std::numeric_limits<double>::infinity();
   double spring_scale_ = IntegratorSettings{}.spring_scale;
   bool probing_ = false;  // inside jacobian_rhs
+  bool freeze_probe_resistance_ = false;
+  bool frozen_ = false;  // this probe keeps the resistance of the last main evaluation
+  // The last main evaluation of the force balance, around which probes linearise: its time, its
+  // contact forcing and velocities, and the stress-control coefficient S_H.
+  struct ProbeBase {
+    bool valid = false;
+    double time = 0.0;
+    Eigen::VectorXd forcing_contact, velocity_contact, velocity_strain, forcing_strain, velocity;
+    double strain_coefficient = 0.0;
+  } base_;
+  Eigen::VectorXd force_change_, velocity_change_;
 
   // Scratch of one evaluation, reused: no allocation per right-hand side once sized.
   Contributions contributions_;

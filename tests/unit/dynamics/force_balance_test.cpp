@@ -130,6 +130,106 @@ TEST(ForceBalance, StressControlHitsTheTargetAndRateControlAtThatRateAgrees) {
   }
 }
 
+// Jacobian probes with the resistance frozen (ForceBalanceSettings::freeze_probe_resistance).
+// J v from a difference quotient lacks R^-1 (dR/dy v) U, the derivative of the resistance along
+// v times the velocities, so it matches the full right-hand side's J v where contact forces of
+// order F* dominate and drifts from it as forces and velocities grow (both checked); at the base
+// state a probe returns the base's rates; and a probe at any other time than the last main
+// evaluation's is a full evaluation.
+double frozen_jv_deviation(double overlap_scale, const Control& control, bool check_base) {
+  Configuration c = dense_configuration(120, 0.5, 12);
+  for (auto& r : c.particles.radius) r *= overlap_scale;
+  double deviation = 0.0;
+  {
+    Scene scene = lubricated_scene(control);
+    // Solves far below the difference quotient's resolution: sigma |J v| against tol |U|.
+    ForceBalanceSettings frozen_settings;
+    frozen_settings.cg_tolerance = frozen_settings.cg_probe_tolerance = 1e-14;
+    ForceBalanceSettings full_settings = frozen_settings;
+    full_settings.freeze_probe_resistance = false;
+    SuspensionDynamics frozen(c, scene, NeighbourSettings{0.5}, frozen_settings);
+    SuspensionDynamics full(c, scene, NeighbourSettings{0.5}, full_settings);
+    EXPECT_GT(frozen.observe(0.0, frozen.initial_state()).contacts, 20u);
+    const std::vector<double> y = frozen.initial_state();
+    const std::size_t n = y.size();
+    std::vector<double> f0(n), f0_full(n), fp(n), fp_full(n);
+    frozen.rhs(0.0, y, f0);
+    full.rhs(0.0, y, f0_full);
+    std::vector<double> yp = y;
+    Eigen::VectorXd v = Eigen::VectorXd::Random(static_cast<Eigen::Index>(n));
+    v[static_cast<Eigen::Index>(frozen.strain_index())] = 0.0;
+    const double sigma = 1e-6;
+    for (std::size_t k = 0; k < n; ++k) yp[k] += sigma * v[static_cast<Eigen::Index>(k)];
+    frozen.jacobian_rhs(0.0, yp, fp);
+    full.jacobian_rhs(0.0, yp, fp_full);
+    double diff = 0.0, norm = 0.0;
+    for (std::size_t k = 0; k < n; ++k) {
+      const double jv = (fp[k] - f0[k]) / sigma, jv_full = (fp_full[k] - f0_full[k]) / sigma;
+      diff += (jv - jv_full) * (jv - jv_full);
+      norm += jv_full * jv_full;
+    }
+    EXPECT_GT(norm, 0.0);
+    deviation = std::sqrt(diff / norm);
+    if (!check_base) return deviation;
+    // At the base itself: the base's rates.
+    frozen.jacobian_rhs(0.0, y, fp);
+    for (std::size_t k = 0; k < n; ++k) EXPECT_NEAR(fp[k], f0[k], 1e-9 * (1.0 + std::abs(f0[k])));
+    // Another time: no base, so a full evaluation, as the full dynamics gives.
+    frozen.jacobian_rhs(0.5, yp, fp);
+    full.rhs(0.5, yp, fp_full);
+    for (std::size_t k = 0; k < n; ++k)
+      EXPECT_NEAR(fp[k], fp_full[k], 1e-6 * (1.0 + std::abs(fp_full[k])));
+  }
+  return deviation;
+}
+
+TEST(ForceBalance, FrozenProbesLineariseAroundTheLastMainEvaluation) {
+  const Control stress = StressControl{0.5};
+  // Overlaps up to 4e-4 a (contact forces up to a few F*), as in the paper's scenes.
+  const double small = frozen_jv_deviation(1.0002, stress, true);
+  EXPECT_LT(small, 0.1);
+  EXPECT_GT(small, 1e-6) << "the probe was not frozen";
+  // Larger forces, larger velocities: the missing term grows.
+  const double larger = frozen_jv_deviation(1.001, stress, false);
+  const double largest = frozen_jv_deviation(1.005, stress, false);
+  EXPECT_LT(small, larger);
+  EXPECT_LT(larger, largest);
+  frozen_jv_deviation(1.0002, RateControl{0.3}, true);  // the base and fallback checks
+}
+
+// What matters to CVODE: with frozen probes Newton converges to the same solution (as close to
+// a tight reference as with full probes) at about the same cost.
+TEST(ForceBalance, FrozenProbesGiveCvodeTheSameSolutionAtTheSameCost) {
+  Configuration c = dense_configuration(120, 0.5, 13);
+  for (auto& r : c.particles.radius) r *= 1.0002;
+  auto integrate = [&](bool frozen, double rtol, long& rhs) {
+    ForceBalanceSettings fb;
+    fb.freeze_probe_resistance = frozen;
+    SuspensionDynamics system(c, lubricated_scene(StressControl{1.0}), NeighbourSettings{0.5}, fb);
+    IntegratorSettings settings;
+    settings.rtol = rtol;
+    CvodeIntegrator integrator(system, settings, 0.0, system.initial_state());
+    integrator.advance_to(2.0);
+    rhs = integrator.statistics().rhs_evals;
+    const auto y = integrator.state();
+    return std::vector<double>(y.begin(), y.end());
+  };
+  long rhs_reference = 0, rhs_full = 0, rhs_frozen = 0;
+  const auto reference = integrate(false, 1e-9, rhs_reference);
+  const auto full = integrate(false, 1e-6, rhs_full);
+  const auto frozen = integrate(true, 1e-6, rhs_frozen);
+  auto distance = [&](const std::vector<double>& y) {
+    double worst = 0.0;
+    for (std::size_t k = 0; k < y.size(); ++k)
+      worst = std::max(worst, std::abs(y[k] - reference[k]));
+    return worst;
+  };
+  EXPECT_LT(distance(frozen), 3.0 * distance(full) + 1e-7)
+      << "full " << distance(full) << ", frozen " << distance(frozen);
+  EXPECT_LT(static_cast<double>(rhs_frozen), 1.3 * static_cast<double>(rhs_full));
+  EXPECT_GT(static_cast<double>(rhs_frozen), 0.7 * static_cast<double>(rhs_full));
+}
+
 TEST(ForceBalance, StressControlWithDragOnly) {
   const Configuration c = dense_configuration(120, 0.5, 8);
   Scene scene;
