@@ -6,6 +6,7 @@
 #include <Eigen/CholmodSupport>
 #include <Eigen/SparseCholesky>
 
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <cmath>
@@ -148,13 +149,15 @@ class ConjugateGradient final : public ResistanceSolver {
     last_[slot] = x;
   }
 
-  void solve_probe(const Eigen::VectorXd& b, Eigen::VectorXd& x, int slot) override {
-    iterate(b, x, slot, settings_.cg_probe_tolerance);
+  void solve_probe(const Eigen::VectorXd& b, Eigen::VectorXd& x, int slot,
+                   double reference_norm) override {
+    iterate(b, x, slot, settings_.cg_probe_tolerance, reference_norm);
   }
 
  private:
   // CG from slot's last solution (or the preconditioned right-hand side) to the tolerance.
-  void iterate(const Eigen::VectorXd& b, Eigen::VectorXd& x, int slot, double tolerance) {
+  void iterate(const Eigen::VectorXd& b, Eigen::VectorXd& x, int slot, double tolerance,
+               double reference_norm = 0.0) {
     const auto t0 = Clock::now();
     const auto n = b.size();
     if (static_cast<std::size_t>(slot) >= last_.size()) last_.resize(slot + 1);
@@ -174,7 +177,7 @@ class ConjugateGradient final : public ResistanceSolver {
     p_ = z_;
     double rz = r_.dot(z_);
     int it = 0;
-    const double target = tolerance * b_norm;
+    const double target = tolerance * std::max(b_norm, reference_norm);
     while (r_.norm() > target) {
       if (++it > settings_.cg_max_iterations)
         throw Error(std::string("cg: no convergence to force_balance.") +

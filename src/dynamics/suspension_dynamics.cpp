@@ -302,6 +302,7 @@ void SuspensionDynamics::solve_hydrodynamic() {
   if (!is_stress_controlled()) {
     if (!probing_) base_.forcing_contact = forcing_contact_;
     forcing_contact_.noalias() += shear_rate_ * forcing_strain_;
+    if (!probing_) base_.forcing_norm = forcing_contact_.norm();
     solve(forcing_contact_, velocity_, 0);
     if (!probing_) base_.velocity = velocity_;
     return;
@@ -338,6 +339,7 @@ void SuspensionDynamics::solve_hydrodynamic() {
     base_.velocity_strain = velocity_strain_;
     base_.forcing_strain = forcing_strain_;
     base_.strain_coefficient = s_h;
+    base_.forcing_norm = forcing_contact_.norm();
   }
 }
 
@@ -351,12 +353,14 @@ void SuspensionDynamics::solve_hydrodynamic_frozen() {
   }
   if (!is_stress_controlled()) {  // the rate is fixed, and so is its forcing
     force_change_ -= base_.forcing_contact;
-    solver_->solve_probe(force_change_, velocity_change_, 2);  // slot 2: always from M^-1 b
+    // Slot 2 is never a main solve's, so CG starts from M^-1 b; the accuracy asked is that of a
+    // full probe, relative to the whole forcing.
+    solver_->solve_probe(force_change_, velocity_change_, 2, base_.forcing_norm);
     velocity_ = base_.velocity + velocity_change_;
     return;
   }
   force_change_ -= base_.forcing_contact;
-  solver_->solve_probe(force_change_, velocity_change_, 2);
+  solver_->solve_probe(force_change_, velocity_change_, 2, base_.forcing_norm);
   velocity_contact_ = base_.velocity_contact + velocity_change_;
   double contact_xz = 0.0;
   for (std::size_t k = 0; k < pair_terms_.size(); ++k) {

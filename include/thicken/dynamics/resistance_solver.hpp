@@ -67,8 +67,11 @@ class ResistanceSolver {
   virtual void forget_history() {}
   // A solve for a Jacobian probe: like solve(), but an iterative solver starts from slot's last
   // solution without replacing it (the probes must not disturb the main solves) and stops at the
-  // looser cg_probe_tolerance. Direct solvers solve exactly, as always.
-  virtual void solve_probe(const Eigen::VectorXd& b, Eigen::VectorXd& x, int slot = 0) {
+  // looser cg_probe_tolerance, relative to max(|b|, reference_norm) (a probe that solves for the
+  // change of a right-hand side passes the norm of the whole). Direct solvers solve exactly.
+  virtual void solve_probe(const Eigen::VectorXd& b, Eigen::VectorXd& x, int slot = 0,
+                           double reference_norm = 0.0) {
+    (void)reference_norm;
     solve(b, x, slot);
   }
   const ResistanceSolverStatistics& statistics() const { return stats_; }

@@ -182,6 +182,7 @@ class SuspensionDynamics final : public OdeSystem {
     double time = 0.0;
     Eigen::VectorXd forcing_contact, velocity_contact, velocity_strain, forcing_strain, velocity;
     double strain_coefficient = 0.0;
+    double forcing_norm = 0.0;  // |F| of the main solve (the contact one under stress control)
   } base_;
   Eigen::VectorXd force_change_, velocity_change_;
 
