@@ -4,14 +4,21 @@ each sheared by a short strain with `thicken run`; prints wall seconds and right
 unit strain and the time split of summary.json. A figure printer, not a test.
 
     /usr/bin/python3 bench/paper_scene.py [--thicken build/thicken] [--n 500 2000]
-        [--xi 0.2 1] [--stress 1 10] [--strain 0.3] [--from CONFIG.xyz] [--repeat 1] [--keep DIR]
+        [--xi 0.2 1] [--stress 1 10] [--strain 0.3] [--from CONFIG.xyz] [--baseline]
+        [--integrator KEY=VALUE ...] [--repeat 1] [--keep DIR]
 
---from starts every case from a stored (warmed-up) configuration instead of a generated one; its
-particles then fix N and xi. Several repeats give the median.
+Each case starts from the stored warmed-up configuration bench/configs/paper_n<N>_xi<xi>.xyz when
+there is one (the paper's scene sheared at sigma/sigma0 = 1 to strain 1 (N = 500) or 0.4
+(N = 2000), springs relaxed), else from a generated one (then the figures include the start-up
+transient); --from overrides both, and its particles then fix N and xi. --baseline also runs the
+fixed-step Euler baseline at LF-DEM's disp_max = 1e-3 on every case. --integrator sets extra
+[integrator] keys (rtol=1e-3). CPU seconds are the child's user + system time; several repeats
+give the median.
 """
 import argparse
 import json
 import os
+import resource
 import shutil
 import statistics
 import subprocess
@@ -24,7 +31,12 @@ SPLIT = ("neighbours", "pair_terms", "friction", "assembly", "factorize", "solve
          "relayout", "integrator_and_outputs")
 
 
-def scene_text(n, xi, stress, strain, start):
+def stored_configuration(n, xi):
+    path = os.path.join(HERE, "configs", f"paper_n{n}_xi{xi:g}.xyz")
+    return path if os.path.exists(path) else None
+
+
+def scene_text(n, xi, stress, strain, start, integrator=None):
     with open(os.path.join(ROOT, "examples", "guy2020", "scene.toml")) as f:
         lines = f.read().splitlines()
     out, section = [], None
@@ -47,9 +59,13 @@ def scene_text(n, xi, stress, strain, start):
             line = "average_from = 0.0"
         elif section == "[run]" and key == "average_to":
             line = f"average_to = {strain}"
+        if section == "[integrator]" and integrator and key in integrator:
+            continue
         out.append(line)
         if s == "[particles]" and start:
             out.append(f'file = "{os.path.abspath(start)}"')
+        if s == "[integrator]" and integrator:
+            out += [f"{k} = {v}" for k, v in integrator.items()]
     return "\n".join(out) + "\n"
 
 
@@ -58,10 +74,14 @@ def run_case(thicken, text, workdir):
     with open(scene, "w") as f:
         f.write(text)
     out = os.path.join(workdir, "out")
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
     subprocess.run([thicken, "run", scene, "--out", out, "--force", "--quiet"], check=True,
                    stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
     with open(os.path.join(out, "summary.json")) as f:
-        return json.load(f)
+        summary = json.load(f)
+    summary["cpu_seconds"] = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+    return summary
 
 
 def main():
@@ -72,32 +92,46 @@ def main():
     p.add_argument("--stress", type=float, nargs="+", default=[1.0, 10.0])
     p.add_argument("--strain", type=float, default=0.3)
     p.add_argument("--from", dest="start", help="starting configuration (extended XYZ)")
+    p.add_argument("--baseline", action="store_true", help="also the Euler baseline")
+    p.add_argument("--integrator", nargs="*", default=[], help="extra [integrator] KEY=VALUE")
     p.add_argument("--repeat", type=int, default=1)
     p.add_argument("--keep", help="keep the runs in this directory")
     a = p.parse_args()
     if not os.path.exists(a.thicken):
         sys.exit(f"paper_scene: no {a.thicken} (build first: scripts/build.sh)")
-    print("N     xi    sigma  s/strain  rhs/strain  steps/strain  eta_r   f      split (% of wall)")
+    extra = dict(kv.split("=", 1) for kv in a.integrator)
+    variants = [("cvode", extra)]
+    if a.baseline:
+        variants.append(("euler", {"method": '"euler"', "disp_max": "1e-3"}))
+    print("N     xi    sigma  method  CPU s/strain  wall s/strain  rhs/strain  steps/strain  "
+          "eta_r   f      start   split (% of wall)")
     for n in a.n:
         for xi in a.xi:
+            start = a.start or stored_configuration(n, xi)
             for stress in a.stress:
-                walls, last = [], None
-                for r in range(a.repeat):
-                    work = tempfile.mkdtemp(prefix="thicken_bench_", dir=a.keep)
-                    last = run_case(a.thicken, scene_text(n, xi, stress, a.strain, a.start), work)
-                    walls.append(last["wall_seconds"])
-                    if not a.keep:
-                        shutil.rmtree(work)
-                strain = a.strain
-                wall = statistics.median(walls)
-                split = last.get("time_split", {})
-                parts = " ".join(f"{k[:6]} {100 * split[k] / last['wall_seconds']:.0f}"
-                                 for k in SPLIT if k in split)
-                f = last.get("f", {}).get("mean")
-                print(f"{n:<5d} {xi:<5g} {stress:<6g} {wall / strain:8.1f}  "
-                      f"{last['solver']['rhs_evals'] / strain:10.0f}  "
-                      f"{last['solver']['steps'] / strain:12.0f}  {last['eta_r']['mean']:6.2f}  "
-                      f"{f if f is not None else float('nan'):5.3f}  {parts}", flush=True)
+                for name, keys in variants:
+                    cpus, walls, last = [], [], None
+                    for _ in range(a.repeat):
+                        work = tempfile.mkdtemp(prefix="thicken_bench_", dir=a.keep)
+                        last = run_case(a.thicken,
+                                        scene_text(n, xi, stress, a.strain, start, keys), work)
+                        cpus.append(last["cpu_seconds"])
+                        walls.append(last["wall_seconds"])
+                        if not a.keep:
+                            shutil.rmtree(work)
+                    strain = a.strain
+                    wall = statistics.median(walls)
+                    split = last.get("time_split", {})
+                    parts = " ".join(f"{k[:6]} {100 * split[k] / last['wall_seconds']:.0f}"
+                                     for k in SPLIT if k in split)
+                    f = last.get("f", {}).get("mean")
+                    print(f"{n:<5d} {xi:<5g} {stress:<6g} {name:7s} "
+                          f"{statistics.median(cpus) / strain:12.1f}  {wall / strain:13.1f}  "
+                          f"{last['solver']['rhs_evals'] / strain:10.0f}  "
+                          f"{last['solver']['steps'] / strain:12.0f}  "
+                          f"{last['eta_r']['mean']:6.2f}  "
+                          f"{f if f is not None else float('nan'):5.3f}  "
+                          f"{'stored' if start else 'fresh':6s}  {parts}", flush=True)
 
 
 if __name__ == "__main__":

@@ -34,7 +34,7 @@ struct IntegratorSettings {
   // Local error test per component i: |e_i| <= rtol * scale_i + atol, where scale_i is the
   // component's natural size from the ODE system (the particle radius for a position), not |y_i|:
   // unwrapped positions grow without bound under shear, their required accuracy does not.
-  double rtol = 1e-4;   // dimensionless, in (0, 1); same steady state as 1e-6 (docs/accuracy.md)
+  double rtol = 1e-3;   // dimensionless, in (0, 1); chosen by the accuracy study (docs/accuracy.md)
   double atol = 1e-10;  // in the component's unit (a for positions), >= 0
   long max_steps = 500000;  // CVODE steps allowed between two outputs, >= 1
   int max_order = 0;        // 0: the method's maximum (5 for BDF, 12 for Adams); else 1..5 / 1..12

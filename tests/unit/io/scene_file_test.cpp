@@ -174,7 +174,7 @@ TEST(SceneFile, DefaultsFillOptionalKeys) {
   EXPECT_TRUE(std::holds_alternative<StokesDragParams>(s.scene.terms[0]));
   EXPECT_DOUBLE_EQ(s.neighbours.skin, 1.0);
   EXPECT_EQ(s.integrator.method, IntegrationMethod::bdf);
-  EXPECT_DOUBLE_EQ(s.integrator.rtol, 1e-4);
+  EXPECT_DOUBLE_EQ(s.integrator.rtol, 1e-3);
   EXPECT_DOUBLE_EQ(s.integrator.atol, 1e-10);
   EXPECT_EQ(s.integrator.max_steps, 500000);
   EXPECT_EQ(s.integrator.max_order, 0);
