@@ -110,6 +110,10 @@ SuspensionDynamics::SuspensionDynamics(const Configuration& initial, const Contr
 void SuspensionDynamics::build_slots(std::span<const Vec3> r, double strain) {
   slot_list_.build(r, particles_.radius, box_, strain);
   slots_ = slot_list_.pairs();
+  slot_layout_gap_.resize(slots_.size());
+  for (std::size_t k = 0; k < slots_.size(); ++k)
+    slot_layout_gap_[k] = slot_geometry(r, strain, k).distance -
+                          (particles_.radius[slots_[k].i] + particles_.radius[slots_[k].j]);
 }
 
 bool SuspensionDynamics::needs_new_layout(std::span<const double> y) const {
@@ -464,7 +468,17 @@ void SuspensionDynamics::roots(double, std::span<const double> y, std::span<doub
   const ScopedTimer timer(time_.events);
   const auto r = positions(y);
   const double gamma = strain(y);
+  // A frictionless slot whose gap at the layout exceeds every pair's drift since is still out of
+  // contact: F_n = 0 and its functions are known without its geometry (most slots, most of the
+  // time; the values are exactly those of the full evaluation).
+  const double drift = slot_list_.largest_pair_drift(r, gamma);
+  const double off_value = friction_->switch_on_function(0.0);
   for (std::size_t k = 0; k < slots_.size(); ++k) {
+    if (slot_state_[k] == FrictionState::frictionless && slot_layout_gap_[k] > drift) {
+      g[2 * k] = off_value;
+      g[2 * k + 1] = -1.0;
+      continue;
+    }
     const SlotGeometry geo = slot_geometry(r, gamma, k);
     const double fn = geo.normal_force;
     const double length = spring(y, k).norm();

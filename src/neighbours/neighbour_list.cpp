@@ -219,6 +219,18 @@ bool NeighbourList::needs_rebuild(std::span<const Vec3> positions, double strain
   return false;
 }
 
+double NeighbourList::largest_pair_drift(std::span<const Vec3> positions, double strain) const {
+  const double dstrain = strain - built_strain_;
+  double largest2 = 0.0;
+  for (std::size_t i = 0; i < positions.size(); ++i) {
+    const Vec3& built = built_positions_[i];
+    Vec3 d = positions[i] - built;
+    d.x() -= dstrain * (built.z() - 0.5 * box_edge_);
+    largest2 = std::max(largest2, d.squaredNorm());
+  }
+  return 2.0 * std::sqrt(largest2) + std::abs(dstrain) * largest_cutoff_;
+}
+
 std::vector<NeighbourPair> brute_force_pairs(std::span<const Vec3> positions,
                                              std::span<const double> radius,
                                              const LeesEdwardsBox& box, double strain,

@@ -165,6 +165,7 @@ class SuspensionDynamics final : public OdeSystem {
   NeighbourList slot_list_;           // pairs within contact reach (range 0) + skin
   std::vector<NeighbourPair> slots_;  // the pairs owning spring slots, sorted
   std::vector<FrictionState> slot_state_;
+  std::vector<double> slot_layout_gap_;  // each slot's surface gap when the layout was built
   EventCounts events_;
   TimeSplit time_;
   std::vector<SlotGeometry> slot_geometry_;  // scratch of one evaluation

@@ -48,6 +48,11 @@ class NeighbourList {
   bool needs_rebuild(std::span<const Vec3> positions, double strain,
                      double skin_fraction = 1.0) const;
 
+  // A bound on how far the centre distance of any listed pair has moved since the build:
+  // 2 max |nonaffine displacement| + |dgamma| (largest cutoff), the affine part of a pair's
+  // separation being dgamma dz e_x with |dz| below the cutoff.
+  double largest_pair_drift(std::span<const Vec3> positions, double strain) const;
+
   // Sorted by (i, j).
   const std::vector<NeighbourPair>& pairs() const { return pairs_; }
   std::size_t build_count() const { return builds_; }
