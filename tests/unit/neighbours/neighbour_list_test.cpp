@@ -280,5 +280,32 @@ TEST_F(NeedsRebuild, ValidListIsASupersetOfTheInteractingPairs) {
   }
 }
 
+// largest_pair_drift bounds how far every listed pair's centre distance has moved since the build
+// (the root functions rely on it to skip pairs that cannot have come into contact), and is tight
+// to within a factor of a few.
+TEST_F(NeedsRebuild, PairDriftBoundsEveryListedPairsChangeOfDistance) {
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> kick(0.0, 0.02);
+  NeighbourList list(NeighbourSettings{kSkin}, lubrication_range);
+  list.build(sample_.position, sample_.radius, box_, kStrain);
+  std::vector<double> built;
+  for (const NeighbourPair& p : list.pairs())
+    built.push_back(box_.separation(sample_.position[p.i], sample_.position[p.j], kStrain).norm());
+  EXPECT_DOUBLE_EQ(list.largest_pair_drift(sample_.position, kStrain), 0.0);
+  for (const double dstrain : {0.002, -0.01, 0.03}) {
+    auto r = sheared(dstrain);
+    for (Vec3& p : r) p += Vec3(kick(rng), kick(rng), kick(rng));
+    const double drift = list.largest_pair_drift(r, kStrain + dstrain);
+    double largest = 0.0;
+    for (std::size_t k = 0; k < list.pairs().size(); ++k) {
+      const NeighbourPair& p = list.pairs()[k];
+      const double now = box_.separation(r[p.i], r[p.j], kStrain + dstrain).norm();
+      largest = std::max(largest, std::abs(now - built[k]));
+    }
+    EXPECT_LE(largest, drift) << "dstrain " << dstrain;
+    EXPECT_GT(largest, 0.2 * drift) << "dstrain " << dstrain;
+  }
+}
+
 }  // namespace
 }  // namespace thicken
