@@ -261,10 +261,7 @@ void SuspensionDynamics::evaluate(std::span<const double> y, bool want_stress) {
   }
   if (is_stress_controlled()) {
     // sigma_xz = eta0 gamma_dot + S_C: only the solvent is proportional to the rate.
-    double contact_xz = 0.0;
-    for (const Mat3& w : contributions_.virial) contact_xz += 0.5 * (w(0, 2) + w(2, 0));
-    contact_xz += 0.5 * (friction_virial_(0, 2) + friction_virial_(2, 0));
-    contact_xz /= box_.volume();
+    const double contact_xz = contact_virial_xz() / box_.volume();
     shear_rate_ = (control_values(control_).stress - contact_xz) / units::eta0;
   }
 }
@@ -280,6 +277,17 @@ Mat3 SuspensionDynamics::stresslet_sum(std::size_t term, const Eigen::VectorXd& 
                                            velocity.segment<6>(6 * h.j), e);
   }
   return s;
+}
+
+// The xz part of the rate-independent virial sum (contact and spring terms, not / V), symmetrised.
+double SuspensionDynamics::contact_virial_xz() const {
+  double xz = 0.0;
+  for (std::size_t k = 0; k < pair_terms_.size(); ++k) {
+    if (pair_terms_[k]->has_pair_resistance()) continue;
+    const Mat3& w = contributions_.virial[k];
+    xz += 0.5 * (w(0, 2) + w(2, 0));
+  }
+  return xz + 0.5 * (friction_virial_(0, 2) + friction_virial_(2, 0));
 }
 
 void SuspensionDynamics::solve_hydrodynamic() {
@@ -315,13 +323,7 @@ void SuspensionDynamics::solve_hydrodynamic() {
   solve(forcing_strain_, velocity_strain_, 0);
   solve(forcing_contact_, velocity_contact_, 1);
   const double volume = box_.volume();
-  double contact_xz = 0.0;
-  for (std::size_t k = 0; k < pair_terms_.size(); ++k) {
-    if (pair_terms_[k]->has_pair_resistance()) continue;
-    const Mat3& w = contributions_.virial[k];
-    contact_xz += 0.5 * (w(0, 2) + w(2, 0));
-  }
-  contact_xz += 0.5 * (friction_virial_(0, 2) + friction_virial_(2, 0));
+  const double contact_xz = contact_virial_xz();
   // Stresslets by reciprocity (R_SU = R_FE^T): E_hat : (-R_SU dU) = -(R_FE : E_hat) . dU, so
   // each part costs a dot product; only R_SE : E_hat needs a pass over the pairs.
   const Mat3 e_hat = unit_shear_strain();
@@ -366,13 +368,7 @@ void SuspensionDynamics::solve_hydrodynamic_frozen() {
   force_change_ -= base_.forcing_contact;
   solver_->solve_probe(force_change_, velocity_change_, 2, base_.forcing_norm);
   velocity_contact_ = base_.velocity_contact + velocity_change_;
-  double contact_xz = 0.0;
-  for (std::size_t k = 0; k < pair_terms_.size(); ++k) {
-    if (pair_terms_[k]->has_pair_resistance()) continue;
-    const Mat3& w = contributions_.virial[k];
-    contact_xz += 0.5 * (w(0, 2) + w(2, 0));
-  }
-  contact_xz += 0.5 * (friction_virial_(0, 2) + friction_virial_(2, 0));
+  const double contact_xz = contact_virial_xz();
   const double s_c = (contact_xz - base_.forcing_strain.dot(velocity_contact_)) / box_.volume();
   shear_rate_ = (control_values(control_).stress - s_c) / base_.strain_coefficient;
   velocity_ = shear_rate_ * base_.velocity_strain + velocity_contact_;

@@ -125,6 +125,7 @@ class SuspensionDynamics final : public OdeSystem {
   void solve_hydrodynamic();
   // A probe with the resistance of the last main evaluation (ForceBalanceSettings).
   void solve_hydrodynamic_frozen();
+  double contact_virial_xz() const;
   void solve(const Eigen::VectorXd& b, Eigen::VectorXd& x, int slot) {
     if (probing_)
       solver_->solve_probe(b, x, slot);
