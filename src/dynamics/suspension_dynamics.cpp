@@ -74,7 +74,8 @@ SuspensionDynamics::SuspensionDynamics(const Configuration& initial, const Contr
       drag_translational_(particles_.size(), 0.0),
       drag_rotational_(particles_.size(), 0.0),
       normal_stiffness_(normal_stiffness),
-      slot_list_(neighbours, [](double, double) { return 0.0; }) {
+      slot_list_(NeighbourSettings{neighbours.slot_skin, neighbours.slot_skin},
+                 [](double, double) { return 0.0; }) {
   for (const auto& t : terms_) {
     if (t->has_diagonal_resistance())
       t->add_diagonal_resistance(particles_.radius, drag_translational_, drag_rotational_);

@@ -521,9 +521,10 @@ std::vector<TermParams> parse_terms(const TableReader& top, const Source& source
 }
 
 NeighbourSettings parse_neighbours(const TableReader& top) {
-  const auto t = top.table("neighbours", {"skin"});
+  const auto t = top.table("neighbours", {"skin", "slot_skin"});
   NeighbourSettings settings;
   if (t) settings.skin = t->get<double>("skin", number(above(0.0)), settings.skin);
+  if (t) settings.slot_skin = t->get<double>("slot_skin", number(above(0.0)), settings.slot_skin);
   return settings;
 }
 
@@ -714,7 +715,7 @@ nlohmann::json to_json(const RunSetup& setup) {
       {"particles", particles_json(setup.scene.particles)},
       {"control", control_json(setup.scene.control)},
       {"terms", terms_json(setup.scene.terms)},
-      {"neighbours", {{"skin", setup.neighbours.skin}}},
+      {"neighbours", {{"skin", setup.neighbours.skin}, {"slot_skin", setup.neighbours.slot_skin}}},
       {"integrator",
        {{"method", std::string(method_name(integrator.method))},
         {"rtol", integrator.rtol},

@@ -28,6 +28,10 @@ struct NeighbourPair {
 
 struct NeighbourSettings {
   double skin = 1.0;  // extra centre distance listed beyond the interaction range, in a, > 0
+  // The same for the tangential-spring slots (pairs in contact, plus this): every slot carries
+  // three state components, so a small skin keeps CVODE's vectors short, at the price of more
+  // relayouts (each a restart). 0.2 a measured 5-12 % faster than 1 a (docs/performance.md).
+  double slot_skin = 0.2;
 };
 
 // Largest surface gap h at which a pair of radii (a_i, a_j) interacts; 0 for contact only.
