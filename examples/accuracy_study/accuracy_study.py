@@ -126,6 +126,13 @@ def stress_history(out):
         return [float(r["eta_r"]) for r in csv.DictReader(f)]
 
 
+def save(fig, directory, name):
+    fig.tight_layout()
+    for ext in ("png", "svg"):
+        fig.savefig(os.path.join(directory, f"{name}.{ext}"), dpi=150)
+    print(f"wrote {os.path.join(directory, name + '.png')}")
+
+
 def main():
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
     p.add_argument("scene")
@@ -221,10 +228,7 @@ def main():
         ax.set(xscale="log", yscale="log", xlabel=x,
                ylabel=f"position RMS error after strain {a.horizon:g} (a)")
         ax.legend(fontsize=7)
-    fig.tight_layout()
-    for ext in ("png", "svg"):
-        fig.savefig(os.path.join(a.out, f"work_precision.{ext}"), dpi=150)
-    print(f"wrote {os.path.join(a.out, 'work_precision.png')}")
+    save(fig, a.out, "work_precision")
     if a.window <= 0 or "eta_r" not in rows[0]:
         return
     # Steady-state observables: the error of the window means, against the window's cost, with
@@ -243,10 +247,7 @@ def main():
         ax.set(xscale="log", yscale="log", xlabel="wall seconds of the window run",
                ylabel=f"relative error of mean {key} over strain {a.window:g}")
         ax.legend(fontsize=7)
-    fig.tight_layout()
-    for ext in ("png", "svg"):
-        fig.savefig(os.path.join(a.out, f"work_precision_window.{ext}"), dpi=150)
-    print(f"wrote {os.path.join(a.out, 'work_precision_window.png')}")
+    save(fig, a.out, "work_precision_window")
 
 
 if __name__ == "__main__":
