@@ -146,6 +146,7 @@ std::vector<double> SuspensionDynamics::new_layout(std::span<const double> y) {
       throw Error("relayout: the frictional contact (" + std::to_string(old_slots[old].i) + ", " +
                   std::to_string(old_slots[old].j) + ") is not in the new spring layout");
   ++events_.relayouts;
+  last_relayout_state_ = out;
   return out;
 }
 

@@ -502,10 +502,19 @@ class Run {
     std::string checkpoint_note;
     if (!good_y_.empty()) {
       try {
-        // A relayout may have happened in the failed step: lay the last good state out again.
+        // A relayout at the start of the failed step laid the last good state out in the
+        // layout now in use (good_y_ is in the one before): take that state, after checking
+        // that it is the same positions and strain.
         std::vector<double> y = good_y_;
-        if (system_.events().relayouts != good_relayouts_ || y.size() != system_.dimension())
-          y = system_.new_layout(y);
+        if (system_.events().relayouts != good_relayouts_ || y.size() != system_.dimension()) {
+          const std::vector<double>& relaid = system_.last_relayout_state();
+          const auto positions = static_cast<std::ptrdiff_t>(system_.strain_index() + 1);
+          if (relaid.size() != system_.dimension() ||
+              y.size() < static_cast<std::size_t>(positions) ||
+              !std::equal(y.begin(), y.begin() + positions, relaid.begin()))
+            throw Error("the last good state cannot be matched to the spring layout in use");
+          y = relaid;
+        }
         write_checkpoint(good_t_, y, false);
         checkpoint_note = "A checkpoint of the last good state (strain " + number_text(strain) +
                           ") is in " + (dir_ / "checkpoint.bin").string() +

@@ -79,6 +79,8 @@ class SuspensionDynamics final : public OdeSystem {
   bool needs_new_layout(std::span<const double> y) const override;
   // The state in the new slot layout built at y; springs of pairs in both layouts carried over.
   std::vector<double> new_layout(std::span<const double> y) override;
+  // What the last new_layout returned: the state it was given, in the layout now in use.
+  const std::vector<double>& last_relayout_state() const { return last_relayout_state_; }
 
   std::vector<double> initial_state() const;
 
@@ -167,6 +169,7 @@ class SuspensionDynamics final : public OdeSystem {
   std::vector<NeighbourPair> slots_;  // the pairs owning spring slots, sorted
   std::vector<FrictionState> slot_state_;
   std::vector<double> slot_layout_gap_;  // each slot's surface gap when the layout was built
+  std::vector<double> last_relayout_state_;
   EventCounts events_;
   TimeSplit time_;
   std::vector<SlotGeometry> slot_geometry_;  // scratch of one evaluation
