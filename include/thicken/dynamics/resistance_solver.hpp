@@ -42,12 +42,13 @@ struct ForceBalanceSettings {
 };
 
 struct ResistanceSolverStatistics {
-  long factorizations = 0;     // numeric factorisations (or preconditioner setups for cg)
-  long symbolic_analyses = 0;  // pattern analyses (direct solvers)
+  long factorizations = 0;  // numeric factorisations (or preconditioner setups for cg)
+  // Pattern analyses of the direct solvers; for cg with lagged_ldlt, its refactorisations.
+  long symbolic_analyses = 0;
   long solves = 0;
   long cg_iterations = 0;            // passes over the matrix (paired solves share one pass)
   std::size_t matrix_non_zeros = 0;  // of the last matrix (full symmetric count)
-  std::size_t factor_non_zeros = 0;  // of the last factor (direct solvers)
+  std::size_t factor_non_zeros = 0;  // of the last factor (direct solvers, lagged_ldlt)
   double factorize_seconds = 0.0;
   double solve_seconds = 0.0;
 };
