@@ -32,11 +32,16 @@ inline Result run_cli(const std::string& args, const std::string& environment = 
   return {WEXITSTATUS(status), ss.str()};
 }
 
+// Registers a scratch directory for removal when the test program ends (test_directories.cpp).
+void remove_at_exit(const fs::path& dir);
+
+// An empty scratch directory, removed at the end of the test program unless a test failed.
 inline fs::path fresh_dir(const std::string& name) {
   const fs::path d =
       fs::temp_directory_path() / ("thicken_test_" + name + "_" + std::to_string(::getpid()));
   fs::remove_all(d);
   fs::create_directories(d);
+  remove_at_exit(d);
   return d;
 }
 
