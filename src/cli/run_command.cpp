@@ -12,6 +12,7 @@
 #include <iostream>
 
 #include "thicken/core/error.hpp"
+#include "thicken/core/number_text.hpp"
 #include "thicken/io/checkpoint_file.hpp"
 #include "thicken/io/output_directory.hpp"
 #include "thicken/io/scene_file.hpp"
@@ -127,6 +128,10 @@ CLI::App* add_run_command(CLI::App& app, RunArguments& args) {
                 "Continue --out from its checkpoint if it holds one of this scene, else start "
                 "afresh there (overwriting): what a sweep runs");
   resume->excludes("--force")->excludes("--resume-or-start")->excludes("scene");
+  run->add_flag("--rewrite-summary", args.rewrite_summary,
+                "With --resume on a complete run: recompute summary.json from its final "
+                "checkpoint (the analysis of a newer version), integrating nothing")
+      ->needs(resume);
   run->add_flag("--quiet,-q", args.quiet, "No progress line");
   return run;
 }
@@ -169,14 +174,25 @@ int run_command(const RunArguments& args) {
     }
   }
   options.output_directory = out;
-  if (checkpoint && checkpoint->complete) {
-    std::cerr << "thicken: the run in " << out.string() << " is complete; nothing to do\n";
+  if (args.rewrite_summary && checkpoint && !checkpoint->complete)
+    throw InputError(
+        "--rewrite-summary", "\"" + out.string() + "\"",
+        "a complete run (this one stopped at strain " +
+            number_text(checkpoint->configuration.strain - checkpoint->run_start_strain) +
+            "; continue it with --resume alone)");
+  if (checkpoint && checkpoint->complete && !args.rewrite_summary) {
+    std::cerr << "thicken: the run in " << out.string()
+              << " is complete; nothing to do (--rewrite-summary recomputes its summary)\n";
     return 0;
   }
 
   install_stop_handlers();
   nlohmann::json summary;
-  if (checkpoint) {
+  if (checkpoint && checkpoint->complete) {
+    // Nothing is left to integrate: the run only finishes again, with this version's analysis.
+    std::cerr << "thicken: rewriting the summary of " << out.string() << '\n';
+    summary = rewrite_summary(*setup, *checkpoint, options);
+  } else if (checkpoint) {
     std::cerr << "thicken: resuming " << out.string() << " at strain "
               << checkpoint->configuration.strain - checkpoint->run_start_strain << " of "
               << setup->strain << '\n';

@@ -1,6 +1,7 @@
 #pragma once
 // `thicken run [SCENE.toml] [--out DIR] [--force]`, `thicken run --resume DIR`,
-// `thicken run SCENE.toml --out DIR --resume-or-start` (what a sweep runs).
+// `thicken run SCENE.toml --out DIR --resume-or-start` (what a sweep runs),
+// `thicken run --resume DIR --rewrite-summary` (a complete run's summary from its checkpoint).
 #include <CLI/CLI.hpp>
 
 #include <string>
@@ -12,6 +13,7 @@ struct RunArguments {
   std::string out = "thicken-run";
   std::string resume;  // a run directory to continue from its checkpoint
   bool resume_or_start = false;
+  bool rewrite_summary = false;  // with resume: recompute a complete run's summary.json
   bool force = false;
   bool quiet = false;
 };

@@ -1,6 +1,7 @@
 #include "thicken/simulation/simulation.hpp"
 
 #include <cerrno>
+#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -17,10 +18,12 @@
 #include "thicken/io/configuration_file.hpp"
 #include "thicken/io/contact_file.hpp"
 #include "thicken/io/csv_writer.hpp"
+#include "thicken/io/flow_curve_file.hpp"
 #include "thicken/io/statistics_json.hpp"
 #include "thicken/rheology/contact_statistics.hpp"
 #include "thicken/rheology/steady_state.hpp"
 #include "thicken/rheology/stress.hpp"
+#include "thicken/rheology/window_viscosity.hpp"
 #include "thicken/scene/initial_configuration.hpp"
 
 namespace thicken {
@@ -110,9 +113,14 @@ std::vector<double> timeseries_row(const Observation& o, const IntegratorStatist
 }
 
 // Columns that are counters or coordinates, not observables: not averaged.
+// Columns kept for the window: every observable, and strain and time for the time averages.
+bool is_sampled(const std::string& column) {
+  return column != "steps" && column != "rhs_evals" && column != "wall_seconds";
+}
+
+// Columns summarised as a mean and error.
 bool is_averaged(const std::string& column) {
-  return column != "strain" && column != "time" && column != "steps" && column != "rhs_evals" &&
-         column != "wall_seconds";
+  return is_sampled(column) && column != "strain" && column != "time";
 }
 
 nlohmann::json force_balance_json(const ResistanceSolverStatistics& s,
@@ -183,8 +191,9 @@ ResistanceSolverStatistics operator+(ResistanceSolverStatistics a,
   a.symbolic_analyses += b.symbolic_analyses;
   a.solves += b.solves;
   a.cg_iterations += b.cg_iterations;
-  a.matrix_non_zeros = b.matrix_non_zeros;  // of the last matrix
-  a.factor_non_zeros = b.factor_non_zeros;
+  // Of the last matrix: b's, unless b (a resumed process) has assembled none yet.
+  if (b.matrix_non_zeros > 0) a.matrix_non_zeros = b.matrix_non_zeros;
+  if (b.factor_non_zeros > 0) a.factor_non_zeros = b.factor_non_zeros;
   a.factorize_seconds += b.factorize_seconds;
   a.solve_seconds += b.solve_seconds;
   return a;
@@ -253,7 +262,8 @@ class Run {
     fresh_ = true;
   }
 
-  Run(const RunSetup& setup, const Checkpoint& c, const RunOptions& options)
+  // rewrite: only to finish again (rewrite_summary); the restore is then no restart of the run.
+  Run(const RunSetup& setup, const Checkpoint& c, const RunOptions& options, bool rewrite = false)
       : setup_(setup),
         options_(options),
         dir_(options.output_directory),
@@ -264,7 +274,12 @@ class Run {
     start_system();
     y_ = system_.restore(c.dynamics);
     integrator_before_ = c.integrator;
-    ++integrator_before_.restarts;
+    if (rewrite) {
+      rewrite_ = true;
+      neighbour_builds_offset_ = -1;
+    } else {
+      ++integrator_before_.restarts;
+    }
     solver_before_ = c.force_balance;
     wall_before_ = c.wall_seconds;
     k_ = c.next_output;
@@ -288,6 +303,10 @@ class Run {
   }
 
   nlohmann::json execute() {
+    if (rewrite_) {  // nothing to integrate, no checkpoint
+      samples_from_timeseries();
+      return finish(RunStatus::complete);
+    }
     try {
       if (fresh_) first_output();
       loop();
@@ -325,11 +344,39 @@ class Run {
   void record(const Observation& o) {
     const auto row = timeseries_row(o, statistics(), wall_seconds());
     timeseries_->write_row(row);
-    const double done = o.strain - strain0_;
-    if (!setup_.average.contains(done + 1e-12) && !setup_.average.contains(done - 1e-12)) return;
+    if (!in_window(o.strain)) return;
     for (std::size_t k = 0; k < row.size(); ++k)
-      if (is_averaged(timeseries_->columns()[k]))
+      if (is_sampled(timeseries_->columns()[k]))
         window_samples_[timeseries_->columns()[k]].push_back(row[k]);
+  }
+
+  bool in_window(double strain) const {
+    const double done = strain - strain0_;
+    return setup_.average.contains(done + 1e-12) || setup_.average.contains(done - 1e-12);
+  }
+
+  // The window's samples read back from timeseries.csv, the run's full record (a rewrite does
+  // not depend on what an older version kept in its checkpoint).
+  void samples_from_timeseries() {
+    const auto path = dir_ / "timeseries.csv";
+    const CsvTable table = read_csv(path);
+    const int strain_column = table.column("strain");
+    if (strain_column < 0) throw InputError(path.string(), "(no strain column)", "a timeseries");
+    window_samples_.clear();
+    for (std::size_t r = 0; r < table.rows.size(); ++r) {
+      std::vector<double> row(table.header.size());
+      for (std::size_t k = 0; k < row.size(); ++k) {
+        const std::string& cell = k < table.rows[r].size() ? table.rows[r][k] : std::string();
+        const auto [end, ec] = std::from_chars(cell.data(), cell.data() + cell.size(), row[k]);
+        if (ec != std::errc() || end != cell.data() + cell.size() || cell.empty())
+          throw InputError(
+              path.string() + ", line " + std::to_string(table.lines[r]) + ", " + table.header[k],
+              "\"" + cell + "\"", "a number (or nan)");
+      }
+      if (!in_window(row[static_cast<std::size_t>(strain_column)])) continue;
+      for (std::size_t k = 0; k < row.size(); ++k)
+        if (is_sampled(table.header[k])) window_samples_[table.header[k]].push_back(row[k]);
+    }
   }
 
   void maybe_frame(double t, std::span<const double> state) {
@@ -536,6 +583,35 @@ class Run {
                      (checkpoint_note.empty() ? "" : "."));
   }
 
+  // The window's samples per column, with eta_r and shear_rate per output interval from its
+  // time and strain (rheology/window_viscosity.hpp): averages of those are time averages.
+  std::map<std::string, std::vector<double>> window_series() const {
+    auto series = window_samples_;
+    const auto strain = series.find("strain"), time = series.find("time"),
+               sigma = series.find("sigma_xz");
+    // (A checkpoint of an older version has no strain and time samples, or fewer.)
+    if (strain == series.end() || time == series.end() || sigma == series.end() ||
+        strain->second.size() < 2 || strain->second.size() != sigma->second.size() ||
+        time->second.size() != sigma->second.size())
+      return series;
+    series["eta_r"] = interval_viscosities(strain->second, time->second, sigma->second);
+    series["shear_rate"] = interval_shear_rates(strain->second, time->second);
+    return series;
+  }
+
+  // Strain over time across the window: the time-averaged rate (NaN without two samples).
+  double window_mean_shear_rate() const {
+    const auto strain = window_samples_.find("strain"), time = window_samples_.find("time");
+    const auto sigma = window_samples_.find("sigma_xz");
+    if (strain == window_samples_.end() || time == window_samples_.end() ||
+        sigma == window_samples_.end() || strain->second.size() < 2 ||
+        strain->second.size() != sigma->second.size())
+      return std::numeric_limits<double>::quiet_NaN();
+    const double dt = time->second.back() - time->second.front();
+    return dt > 0.0 ? (strain->second.back() - strain->second.front()) / dt
+                    : std::numeric_limits<double>::quiet_NaN();
+  }
+
   nlohmann::json finish(RunStatus status) {
     const double final_strain = status == RunStatus::complete ? system_.strain(y_)
                                 : good_y_.empty()             ? strain0_
@@ -553,17 +629,21 @@ class Run {
         {"from", setup_.average.from},
         {"to", setup_.average.to},
         {"measured_from", "start of this run"},
-        {"samples", window_samples_.empty() ? 0 : window_samples_.begin()->second.size()}};
-    for (const auto& [column, values] : window_samples_) {
+        {"samples", window_samples_.count("sigma_xz") ? window_samples_.at("sigma_xz").size() : 0}};
+    const auto series = window_series();
+    for (const auto& [column, values] : series) {
+      if (!is_averaged(column)) continue;
       const MeanWithError m = block_average(values);
       summary[column] = {{"mean", m.mean},
                          {"sem", std::isnan(m.sem) ? nlohmann::json() : nlohmann::json(m.sem)}};
     }
+    if (const double rate = window_mean_shear_rate(); std::isfinite(rate))
+      summary["shear_rate"]["mean"] = rate;
     // Steady state (M9): the halves of the window must agree for the viscosity and f.
     nlohmann::json steady = {{"tolerance_errors", 3.0}, {"steady", true}};
     for (const char* column : {"eta_r", "f"}) {
-      const auto it = window_samples_.find(column);
-      if (it == window_samples_.end()) continue;
+      const auto it = series.find(column);
+      if (it == series.end()) continue;
       const SteadyStateCheck c = check_steady_state(it->second);
       auto number = [](double x) {
         return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json();
@@ -581,7 +661,7 @@ class Run {
     summary["solver"]["method"] = integration_method_name(setup_.integrator.method);
     if (const auto* ls = system_.solver_statistics())
       summary["force_balance"] = force_balance_json(solver_before_ + *ls, setup_.force_balance);
-    summary["neighbour_builds"] = system_.neighbour_builds();
+    summary["neighbour_builds"] = system_.neighbour_builds() + neighbour_builds_offset_;
     const double wall = wall_seconds();
     {
       const auto& t = system_.time_split();
@@ -631,6 +711,8 @@ class Run {
   std::optional<CsvWriter> timeseries_;
   std::ofstream trajectory_;
   std::map<std::string, std::vector<double>> window_samples_;
+  bool rewrite_ = false;
+  long neighbour_builds_offset_ = 0;  // -1 when rewriting: the restore's build is not the run's
   IntegratorStatistics integrator_before_;    // of integrators replaced at checkpoints
   ResistanceSolverStatistics solver_before_;  // of the processes before a resume
   double wall_before_ = 0.0;
@@ -674,6 +756,13 @@ nlohmann::json run_simulation(const RunSetup& setup, const Configuration& initia
 nlohmann::json resume_simulation(const RunSetup& setup, const Checkpoint& checkpoint,
                                  const RunOptions& options) {
   Run run(setup, checkpoint, options);
+  return run.execute();
+}
+
+nlohmann::json rewrite_summary(const RunSetup& setup, const Checkpoint& checkpoint,
+                               const RunOptions& options) {
+  if (!checkpoint.complete) throw Error("rewrite_summary: the checkpoint is not of a complete run");
+  Run run(setup, checkpoint, options, true);
   return run.execute();
 }
 

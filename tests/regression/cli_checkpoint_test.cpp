@@ -139,6 +139,33 @@ TEST(CliCheckpoint, AResumedRunRepeatsTheUninterruptedOneExactly) {
   fs::remove_all(d);
 }
 
+TEST(CliCheckpoint, RewriteSummaryRecomputesACompleteRunsSummaryAndRefusesAnUnfinishedRun) {
+  const fs::path d = fresh_dir("ck_rewrite");
+  const fs::path scene = scene_in(d);
+  ASSERT_EQ(run_cli("run " + scene.string() + " -q --out " + (d / "a").string()).exit_code, 0);
+  fs::copy(d / "a", d / "b");  // for the unfinished run below
+  const auto before = summary_of(d / "a");
+  const std::string timeseries = read(d / "a" / "timeseries.csv");
+  const std::string checkpoint = read(d / "a" / "checkpoint.bin");
+  fs::remove(d / "a" / "summary.json");
+  const Result r = run_cli("run -q --resume " + (d / "a").string() + " --rewrite-summary");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("rewriting the summary"), std::string::npos) << r.output;
+  const auto after = summary_of(d / "a");
+  // The same analysis of the same samples; the outputs are left as they were.
+  EXPECT_EQ(comparable(after), comparable(before));
+  EXPECT_EQ(after["solver"], before["solver"]);
+  EXPECT_EQ(read(d / "a" / "timeseries.csv"), timeseries);
+  EXPECT_EQ(read(d / "a" / "checkpoint.bin"), checkpoint);
+  // An unfinished run is refused, and named.
+  fs::rename(d / "b" / "checkpoint.bin.previous", d / "b" / "checkpoint.bin");
+  const Result refused = run_cli("run -q --resume " + (d / "b").string() + " --rewrite-summary");
+  EXPECT_EQ(refused.exit_code, 2) << refused.output;
+  EXPECT_NE(refused.output.find("--rewrite-summary"), std::string::npos) << refused.output;
+  EXPECT_NE(refused.output.find("a complete run"), std::string::npos) << refused.output;
+  fs::remove_all(d);
+}
+
 TEST(CliCheckpoint, AKilledRunResumesToTheUninterruptedResult) {
   const fs::path d = fresh_dir("ck_kill");
   const fs::path scene = scene_in(d);

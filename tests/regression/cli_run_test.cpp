@@ -190,8 +190,8 @@ TEST(CliRun, StressControlledLubricatedRunHoldsTheStressAtEveryOutput) {
   std::getline(ts, header);
   EXPECT_NE(header.find("sigma_xz_hydrodynamic"), std::string::npos) << header;
   int rows = 0;
+  double first_strain = 0.0, first_time = 0.0, last_strain = 0.0, last_time = 0.0;
   while (std::getline(ts, line)) {
-    ++rows;
     std::stringstream cells(line);
     std::string strain, time, rate, sigma;
     std::getline(cells, strain, ',');
@@ -200,9 +200,15 @@ TEST(CliRun, StressControlledLubricatedRunHoldsTheStressAtEveryOutput) {
     std::getline(cells, sigma, ',');
     EXPECT_NEAR(std::stod(sigma), 2.0, 1e-10) << line;
     EXPECT_GT(std::stod(rate), 0.0) << line;
+    if (rows++ == 0) first_strain = std::stod(strain), first_time = std::stod(time);
+    last_strain = std::stod(strain), last_time = std::stod(time);
   }
   EXPECT_EQ(rows, 6);
   nlohmann::json summary = nlohmann::json::parse(std::ifstream(dir / "out" / "summary.json"));
+  // The window's viscosity and rate are time averages: the stress over strain per time.
+  const double rate = (last_strain - first_strain) / (last_time - first_time);
+  EXPECT_NEAR(summary["shear_rate"]["mean"].get<double>(), rate, 1e-12 * rate);
+  EXPECT_NEAR(summary["eta_r"]["mean"].get<double>(), 2.0 / rate, 1e-6 * 2.0 / rate);
   EXPECT_EQ(summary["force_balance"]["solver"], "cg");
   EXPECT_GT(summary["force_balance"]["factorizations"].get<long>(), 0);
   EXPECT_NEAR(summary["final_strain"].get<double>(), 0.05, 1e-12);

@@ -72,4 +72,10 @@ nlohmann::json run_simulation(const RunSetup& setup, const Configuration& initia
 nlohmann::json resume_simulation(const RunSetup& setup, const Checkpoint& checkpoint,
                                  const RunOptions& options);
 
+// The summary of a complete run recomputed from its final checkpoint, integrating nothing: the
+// analysis of this version applied to the run's samples. Counters are the run's own (the restore
+// adds no restart and no neighbour build).
+nlohmann::json rewrite_summary(const RunSetup& setup, const Checkpoint& checkpoint,
+                               const RunOptions& options);
+
 }  // namespace thicken
