@@ -5,7 +5,7 @@ unit strain and the time split of summary.json. A figure printer, not a test.
 
     /usr/bin/python3 bench/paper_scene.py [--thicken build/thicken] [--n 500 2000]
         [--xi 0.2 1] [--stress 1 10] [--strain 0.3] [--from CONFIG.xyz] [--baseline]
-        [--integrator KEY=VALUE ...] [--repeat 1] [--keep DIR]
+        [--integrator KEY=VALUE ...] [--repeat 1] [--keep DIR] [--warmup STRAIN]
 
 Each case starts from the stored warmed-up configuration bench/configs/paper_n<N>_xi<xi>.xyz when
 there is one (the paper's scene sheared at sigma/sigma0 = 1 to strain 1 (N = 500) or 0.4
@@ -13,7 +13,10 @@ there is one (the paper's scene sheared at sigma/sigma0 = 1 to strain 1 (N = 500
 transient); --from overrides both, and its particles then fix N and xi. --baseline also runs the
 fixed-step Euler baseline at LF-DEM's disp_max = 1e-3 on every case. --integrator sets extra
 [integrator] keys (rtol=1e-3). CPU seconds are the child's user + system time; several repeats
-give the median.
+give the median. --warmup shears a generated configuration by STRAIN at sigma/sigma0 = 1 first
+(where no configuration is stored, or always with --warmup-all) and starts from its end: the
+scaling study over N uses it, all sizes from the same kind of start. Peak resident memory comes
+from /usr/bin/time.
 """
 import argparse
 import json
@@ -74,14 +77,25 @@ def run_case(thicken, text, workdir):
     with open(scene, "w") as f:
         f.write(text)
     out = os.path.join(workdir, "out")
+    timing = os.path.join(workdir, "time.txt")
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
-    subprocess.run([thicken, "run", scene, "--out", out, "--force", "--quiet"], check=True,
-                   stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    subprocess.run(["/usr/bin/time", "-f", "%M", "-o", timing, thicken, "run", scene, "--out", out,
+                    "--force", "--quiet"], check=True, stdout=subprocess.DEVNULL,
+                   stderr=subprocess.DEVNULL)
     after = resource.getrusage(resource.RUSAGE_CHILDREN)
     with open(os.path.join(out, "summary.json")) as f:
         summary = json.load(f)
     summary["cpu_seconds"] = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+    with open(timing) as f:
+        summary["peak_rss_mb"] = int(f.read().split()[-1]) / 1024
     return summary
+
+
+def warmed_configuration(thicken, n, xi, strain, keep):
+    """A generated configuration sheared by `strain` at sigma/sigma0 = 1: its final.xyz."""
+    work = tempfile.mkdtemp(prefix=f"thicken_warmup_n{n}_", dir=keep)
+    run_case(thicken, scene_text(n, xi, 1.0, strain, None), work)
+    return os.path.join(work, "out", "final.xyz")
 
 
 def main():
@@ -96,6 +110,9 @@ def main():
     p.add_argument("--integrator", nargs="*", default=[], help="extra [integrator] KEY=VALUE")
     p.add_argument("--repeat", type=int, default=1)
     p.add_argument("--keep", help="keep the runs in this directory")
+    p.add_argument("--warmup", type=float, default=0.0,
+                   help="warm up generated configurations by this strain (no stored one)")
+    p.add_argument("--warmup-all", action="store_true", help="--warmup even where one is stored")
     a = p.parse_args()
     if not os.path.exists(a.thicken):
         sys.exit(f"paper_scene: no {a.thicken} (build first: scripts/build.sh)")
@@ -104,10 +121,12 @@ def main():
     if a.baseline:
         variants.append(("euler", {"method": '"euler"', "disp_max": "1e-3"}))
     print("N     xi    sigma  method  CPU s/strain  wall s/strain  rhs/strain  steps/strain  "
-          "eta_r   f      start   split (% of wall)")
+          "eta_r   f      start   RSS MB  split (% of wall)")
     for n in a.n:
         for xi in a.xi:
-            start = a.start or stored_configuration(n, xi)
+            start = a.start or (None if a.warmup_all else stored_configuration(n, xi))
+            if start is None and a.warmup > 0:
+                start = warmed_configuration(a.thicken, n, xi, a.warmup, a.keep)
             for stress in a.stress:
                 for name, keys in variants:
                     cpus, walls, last = [], [], None
@@ -131,7 +150,8 @@ def main():
                           f"{last['solver']['steps'] / strain:12.0f}  "
                           f"{last['eta_r']['mean']:6.2f}  "
                           f"{f if f is not None else float('nan'):5.3f}  "
-                          f"{'stored' if start else 'fresh':6s}  {parts}", flush=True)
+                          f"{'stored' if start else 'fresh':6s}  {last['peak_rss_mb']:6.1f}  "
+                          f"{parts}", flush=True)
 
 
 if __name__ == "__main__":
