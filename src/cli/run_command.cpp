@@ -129,8 +129,8 @@ CLI::App* add_run_command(CLI::App& app, RunArguments& args) {
                 "afresh there (overwriting): what a sweep runs");
   resume->excludes("--force")->excludes("--resume-or-start")->excludes("scene");
   run->add_flag("--rewrite-summary", args.rewrite_summary,
-                "With --resume on a complete run: recompute summary.json from its final "
-                "checkpoint (the analysis of a newer version), integrating nothing")
+                "With --resume on a complete run: recompute summary.json from its timeseries and "
+                "final checkpoint (the analysis of a newer version), integrating nothing")
       ->needs(resume);
   run->add_flag("--quiet,-q", args.quiet, "No progress line");
   return run;

@@ -1,7 +1,7 @@
 #pragma once
 // `thicken run [SCENE.toml] [--out DIR] [--force]`, `thicken run --resume DIR`,
 // `thicken run SCENE.toml --out DIR --resume-or-start` (what a sweep runs),
-// `thicken run --resume DIR --rewrite-summary` (a complete run's summary from its checkpoint).
+// `thicken run --resume DIR --rewrite-summary` (a complete run's summary recomputed).
 #include <CLI/CLI.hpp>
 
 #include <string>

@@ -112,7 +112,6 @@ std::vector<double> timeseries_row(const Observation& o, const IntegratorStatist
   return row;
 }
 
-// Columns that are counters or coordinates, not observables: not averaged.
 // Columns kept for the window: every observable, and strain and time for the time averages.
 bool is_sampled(const std::string& column) {
   return column != "steps" && column != "rhs_evals" && column != "wall_seconds";

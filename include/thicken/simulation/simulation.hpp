@@ -72,9 +72,9 @@ nlohmann::json run_simulation(const RunSetup& setup, const Configuration& initia
 nlohmann::json resume_simulation(const RunSetup& setup, const Checkpoint& checkpoint,
                                  const RunOptions& options);
 
-// The summary of a complete run recomputed from its final checkpoint, integrating nothing: the
-// analysis of this version applied to the run's samples. Counters are the run's own (the restore
-// adds no restart and no neighbour build).
+// The summary of a complete run recomputed, integrating nothing: the window's samples read back
+// from its timeseries.csv, the state and counters from its final checkpoint, and this version's
+// analysis applied. Counters are the run's own (the restore adds no restart or neighbour build).
 nlohmann::json rewrite_summary(const RunSetup& setup, const Checkpoint& checkpoint,
                                const RunOptions& options);
 
