@@ -288,7 +288,7 @@ def main():
         w.writerows(rows)
     g = lambda v, fmt: "–" if v is None else format(v, fmt)
     with open(os.path.join(args.out, "long_cases.md"), "w") as f:
-        f.write("| case | strain | result | eta_r | f | largest overlap (bound) | max |F_t|/(mu F_n) "
+        f.write("| case | strain | result | eta_r | f | largest overlap (bound) | max \\|F_t\\|/(mu F_n) "
                 "| stress error | CPU s | steps | rhs | restarts | friction switches |\n")
         f.write("|---|---|---|---|---|---|---|---|---|---|---|---|---|\n")
         for r in rows:
