@@ -14,7 +14,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     for (std::size_t r = 0; r < t.rows.size(); ++r) {
       for (std::size_t c = 0; c < t.header.size(); ++c) {
         try {
-          (void)thicken::csv_number(t, path, r, static_cast<int>(c), c % 2 == 0);
+          (void)thicken::csv_number(t, path, r, static_cast<int>(c),
+                                    static_cast<thicken::CsvCell>(c % 3));
         } catch (const thicken::InputError& e) {
           thicken::fuzz::expect_names(e, path.string());
         }

@@ -114,19 +114,23 @@ CsvTable parse_csv(std::string_view text, const std::filesystem::path& path) {
 }
 
 double csv_number(const CsvTable& t, const std::filesystem::path& path, std::size_t row, int column,
-                  bool empty_allowed) {
+                  CsvCell kind) {
   const std::string& s = t.rows[row][static_cast<std::size_t>(column)];
   const std::string where = path.string() + ", line " + std::to_string(t.lines[row]) + ", column " +
                             t.header[static_cast<std::size_t>(column)];
+  const char* allowed =
+      kind == CsvCell::any_number ? "a number (nan and inf allowed)" : "a finite number";
   if (s.empty()) {
-    if (empty_allowed) return std::numeric_limits<double>::quiet_NaN();
-    throw InputError(where, "(empty)", "a finite number");
+    if (kind == CsvCell::finite_or_empty) return std::numeric_limits<double>::quiet_NaN();
+    throw InputError(where, "(empty)", allowed);
   }
-  // nan and inf are refused: the analysis groups rows by (xi, phi) in ordered maps.
+  // nan and inf are refused unless asked for: the analysis groups rows by (xi, phi) in ordered
+  // maps.
   double v = 0.0;
   const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
-  if (ec != std::errc() || end != s.data() + s.size() || !std::isfinite(v))
-    throw InputError(where, s, "a finite number");
+  if (ec != std::errc() || end != s.data() + s.size() ||
+      (kind != CsvCell::any_number && !std::isfinite(v)))
+    throw InputError(where, s, allowed);
   return v;
 }
 
@@ -151,7 +155,7 @@ std::vector<FlowCurvePoint> parse_flow_curve(std::string_view text,
     auto optional = [&](const std::string& name) {
       const int c = t.column(name);
       if (c < 0) return 0.0;
-      const double v = csv_number(t, path, r, c, true);
+      const double v = csv_number(t, path, r, c, CsvCell::finite_or_empty);
       return std::isnan(v) ? 0.0 : v;
     };
     FlowCurvePoint p;

@@ -1,7 +1,6 @@
 #include "thicken/simulation/simulation.hpp"
 
 #include <cerrno>
-#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -364,14 +363,8 @@ class Run {
     window_samples_.clear();
     for (std::size_t r = 0; r < table.rows.size(); ++r) {
       std::vector<double> row(table.header.size());
-      for (std::size_t k = 0; k < row.size(); ++k) {
-        const std::string& cell = k < table.rows[r].size() ? table.rows[r][k] : std::string();
-        const auto [end, ec] = std::from_chars(cell.data(), cell.data() + cell.size(), row[k]);
-        if (ec != std::errc() || end != cell.data() + cell.size() || cell.empty())
-          throw InputError(
-              path.string() + ", line " + std::to_string(table.lines[r]) + ", " + table.header[k],
-              "\"" + cell + "\"", "a number (or nan)");
-      }
+      for (std::size_t k = 0; k < row.size(); ++k)
+        row[k] = csv_number(table, path, r, static_cast<int>(k), CsvCell::any_number);
       if (!in_window(row[static_cast<std::size_t>(strain_column)])) continue;
       for (std::size_t k = 0; k < row.size(); ++k)
         if (is_sampled(table.header[k])) window_samples_[table.header[k]].push_back(row[k]);
@@ -582,32 +575,36 @@ class Run {
                      (checkpoint_note.empty() ? "" : "."));
   }
 
+  // Whether the window has the strain, time and stress of at least two samples, one each (a
+  // checkpoint of an older version has no strain and time samples, or fewer).
+  bool window_has_times() const {
+    const auto strain = window_samples_.find("strain"), time = window_samples_.find("time"),
+               sigma = window_samples_.find("sigma_xz");
+    return strain != window_samples_.end() && time != window_samples_.end() &&
+           sigma != window_samples_.end() && strain->second.size() >= 2 &&
+           strain->second.size() == sigma->second.size() &&
+           time->second.size() == sigma->second.size();
+  }
+
   // The window's samples per column, with eta_r and shear_rate per output interval from its
   // time and strain (rheology/window_viscosity.hpp): averages of those are time averages.
   std::map<std::string, std::vector<double>> window_series() const {
     auto series = window_samples_;
-    const auto strain = series.find("strain"), time = series.find("time"),
-               sigma = series.find("sigma_xz");
-    // (A checkpoint of an older version has no strain and time samples, or fewer.)
-    if (strain == series.end() || time == series.end() || sigma == series.end() ||
-        strain->second.size() < 2 || strain->second.size() != sigma->second.size() ||
-        time->second.size() != sigma->second.size())
-      return series;
-    series["eta_r"] = interval_viscosities(strain->second, time->second, sigma->second);
-    series["shear_rate"] = interval_shear_rates(strain->second, time->second);
+    if (!window_has_times()) return series;
+    const auto& strain = series.at("strain");
+    const auto& time = series.at("time");
+    series["eta_r"] = interval_viscosities(strain, time, series.at("sigma_xz"));
+    series["shear_rate"] = interval_shear_rates(strain, time);
     return series;
   }
 
-  // Strain over time across the window: the time-averaged rate (NaN without two samples).
+  // Strain over time across the window: the time-averaged rate (NaN without the samples).
   double window_mean_shear_rate() const {
-    const auto strain = window_samples_.find("strain"), time = window_samples_.find("time");
-    const auto sigma = window_samples_.find("sigma_xz");
-    if (strain == window_samples_.end() || time == window_samples_.end() ||
-        sigma == window_samples_.end() || strain->second.size() < 2 ||
-        strain->second.size() != sigma->second.size())
-      return std::numeric_limits<double>::quiet_NaN();
-    const double dt = time->second.back() - time->second.front();
-    return dt > 0.0 ? (strain->second.back() - strain->second.front()) / dt
+    if (!window_has_times()) return std::numeric_limits<double>::quiet_NaN();
+    const auto& strain = window_samples_.at("strain");
+    const auto& time = window_samples_.at("time");
+    const double dt = time.back() - time.front();
+    return dt > 0.0 ? (strain.back() - strain.front()) / dt
                     : std::numeric_limits<double>::quiet_NaN();
   }
 

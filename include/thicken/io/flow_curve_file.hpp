@@ -44,9 +44,12 @@ struct CsvTable {
 };
 CsvTable read_csv(const std::filesystem::path& path);
 CsvTable parse_csv(std::string_view text, const std::filesystem::path& path);
-// The number in cell (row, column); an InputError naming file, line and column if it is not a
-// finite one (nan and inf are refused). An empty cell reads as NaN when empty_allowed.
+// What a cell may hold: a finite number; a finite number or nothing (read as NaN); or any number
+// the CSV writer writes, nan and inf included (a timeseries read back).
+enum class CsvCell { finite, finite_or_empty, any_number };
+// The number in cell (row, column); an InputError naming file, line and column if it is not of
+// the kind asked for.
 double csv_number(const CsvTable& t, const std::filesystem::path& path, std::size_t row, int column,
-                  bool empty_allowed = false);
+                  CsvCell kind = CsvCell::finite);
 
 }  // namespace thicken

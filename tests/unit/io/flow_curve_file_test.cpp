@@ -1,5 +1,6 @@
 #include "thicken/io/flow_curve_file.hpp"
 
+#include <cmath>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -35,6 +36,17 @@ TEST(FlowCurveFile, NanAndInfinityAreRefusedWithTheirLineAndColumn) {
           << e.what();
     }
   }
+}
+
+TEST(CsvNumber, EachKindOfCellAcceptsWhatItNamesAndNoMore) {
+  const CsvTable t = parse_csv("a,b,c,d\n1.5,nan,inf,\n", "timeseries.csv");
+  EXPECT_EQ(csv_number(t, "timeseries.csv", 0, 0), 1.5);
+  EXPECT_THROW(csv_number(t, "timeseries.csv", 0, 1), InputError);
+  EXPECT_TRUE(std::isnan(csv_number(t, "timeseries.csv", 0, 1, CsvCell::any_number)));
+  EXPECT_TRUE(std::isinf(csv_number(t, "timeseries.csv", 0, 2, CsvCell::any_number)));
+  EXPECT_THROW(csv_number(t, "timeseries.csv", 0, 2, CsvCell::finite_or_empty), InputError);
+  EXPECT_TRUE(std::isnan(csv_number(t, "timeseries.csv", 0, 3, CsvCell::finite_or_empty)));
+  EXPECT_THROW(csv_number(t, "timeseries.csv", 0, 3, CsvCell::any_number), InputError);
 }
 
 TEST(FlowCurveFile, RowsOfTheWrongWidthNameTheirLine) {
