@@ -501,7 +501,18 @@ void SuspensionDynamics::root_directions(std::span<int> direction) const {
   for (std::size_t k = 0; k < slots_.size(); ++k) {
     const FrictionState s = slot_state_[k];
     direction[2 * k] = s == FrictionState::frictionless ? +1 : -1;
-    direction[2 * k + 1] = s == FrictionState::sticking ? +1 : -1;
+    // A frictionless slot's Coulomb function is -1: watched upwards, it never fires.
+    direction[2 * k + 1] = s == FrictionState::sliding ? -1 : +1;
+  }
+}
+
+void SuspensionDynamics::root_jumps(std::span<EventJump> jump) const {
+  for (std::size_t k = 0; k < slots_.size(); ++k) {
+    const FrictionState s = slot_state_[k];
+    // On: the spring's rate jumps; off: the spring is zeroed (see on_roots).
+    jump[2 * k] = s == FrictionState::frictionless ? EventJump::rate : EventJump::state;
+    // Slip drops the outward rate; re-sticking is smooth.
+    jump[2 * k + 1] = s == FrictionState::sticking ? EventJump::rate : EventJump::none;
   }
 }
 

@@ -109,6 +109,14 @@ struct CvodeCallbacks {
     auto* self = static_cast<CvodeIntegrator*>(data);
     try {
       self->system_.roots(t, view(y), {g, self->system_.root_count()});
+      // A root left to the step's end never changes sign for CVODE, which then never locates it.
+      // The true values are kept: CVODE's last call in a step is at the step's end.
+      if (self->unlocated_ > 0) {
+        self->g_.assign(g, g + self->located_.size());
+        self->g_time_ = t;
+        for (std::size_t k = 0; k < self->located_.size(); ++k)
+          if (!self->located_[k]) g[k] = 1.0;
+      }
       return 0;
     } catch (...) {
       self->h_->pending = std::current_exception();
@@ -166,6 +174,9 @@ void CvodeIntegrator::create(double t0, double first_step) {
   const auto roots = static_cast<int>(system_.root_count());
   root_info_.assign(static_cast<std::size_t>(roots), 0);
   root_direction_.assign(static_cast<std::size_t>(roots), 0);
+  root_jump_.assign(static_cast<std::size_t>(roots), EventJump::state);
+  located_.assign(static_cast<std::size_t>(roots), 1);
+  unlocated_ = 0;
   if (roots > 0) {
     check(CVodeRootInit(h_->mem, roots, &CvodeCallbacks::roots), "CVodeRootInit");
     update_root_directions();
@@ -175,13 +186,45 @@ void CvodeIntegrator::create(double t0, double first_step) {
 void CvodeIntegrator::update_root_directions() {
   if (root_direction_.empty()) return;
   system_.root_directions(root_direction_);
+  system_.root_jumps(root_jump_);
+  unlocated_ = 0;
+  for (std::size_t k = 0; k < located_.size(); ++k) {
+    located_[k] = root_direction_[k] == 0 || restarts_at(root_jump_[k]);
+    if (!located_[k]) ++unlocated_;
+  }
   check(CVodeSetRootDirection(h_->mem, root_direction_.data()), "CVodeSetRootDirection");
+}
+
+bool CvodeIntegrator::restarts_at(EventJump jump) const {
+  // Without a restart CVODE carries on from its own history, so a jump in y always restarts.
+  return jump == EventJump::state || settings_.restart == RestartPolicy::every_event ||
+         (settings_.restart == RestartPolicy::on_jumps && jump == EventJump::rate);
+}
+
+bool CvodeIntegrator::mark_step_end_roots() {
+  if (unlocated_ == 0) return false;
+  if (!(g_time_ == t_) || g_.size() != located_.size()) {
+    g_.resize(located_.size());
+    system_.roots(t_, y_, g_);
+    ++step_end_root_evals_;
+  }
+  bool any = false;
+  for (std::size_t k = 0; k < located_.size(); ++k) {
+    if (located_[k]) continue;
+    const int d = root_direction_[k];
+    if ((d > 0 && g_[k] > 0.0) || (d < 0 && g_[k] < 0.0)) {
+      root_info_[k] = d;
+      any = true;
+    }
+  }
+  return any;
 }
 
 void CvodeIntegrator::resize(double t, std::span<const double> y) {
   before_restart_ = statistics();
   ++before_restart_.restarts;
   const double h_last = last_step();
+  step_end_root_evals_ = 0;
   y_.assign(y.begin(), y.end());
   t_ = t;
   create(t, h_last);
@@ -215,28 +258,30 @@ CvodeIntegrator::StepResult CvodeIntegrator::step(double t_stop) {
   t_ = t_reached;
   const auto yv = view(h_->y);
   std::copy(yv.begin(), yv.end(), y_.begin());
-  if (flag == CV_ROOT_RETURN) {
+  const bool located = flag == CV_ROOT_RETURN;
+  if (located)
     check(CVodeGetRootInfo(h_->mem, root_info_.data()), "CVodeGetRootInfo");
+  else
+    std::fill(root_info_.begin(), root_info_.end(), 0);
+  const bool step_end = mark_step_end_roots();
+  if (located || step_end) {
     ++roots_found_;
     root_pending_ = true;
-    return StepResult::root;
   }
+  if (located) return StepResult::root;
   if (bounded && (flag == CV_TSTOP_RETURN || t_ >= t_stop)) {
     steps_since_stop_ = 0;
-    return StepResult::reached;
+    return StepResult::reached;  // a root found here is applied by the next handle_roots or step
   }
-  return StepResult::step;
+  return step_end ? StepResult::root : StepResult::step;
 }
 
 void CvodeIntegrator::handle_roots() {
   if (!root_pending_) return;
   root_pending_ = false;
   const EventJump jump = system_.on_roots(t_, y_, root_info_);
-  // Without a restart CVODE carries on from its own history, so a jump in y always restarts.
-  const bool restart_now =
-      jump == EventJump::state || settings_.restart == RestartPolicy::every_event ||
-      (settings_.restart == RestartPolicy::on_jumps && jump == EventJump::rate);
-  if (restart_now) restart(t_, y_);
+  g_time_ = std::numeric_limits<double>::quiet_NaN();  // the functions have changed
+  if (restarts_at(jump)) restart(t_, y_);
   update_root_directions();
 }
 
@@ -251,6 +296,7 @@ void CvodeIntegrator::interpolate(double t, std::span<double> y) const {
 void CvodeIntegrator::restart(double t, std::span<const double> y) {
   before_restart_ = statistics();
   ++before_restart_.restarts;
+  step_end_root_evals_ = 0;
   double h_last = 0.0;
   check(CVodeGetLastStep(h_->mem, &h_last), "CVodeGetLastStep");
   std::copy(y.begin(), y.end(), N_VGetArrayPointer(h_->y));
@@ -283,7 +329,7 @@ IntegratorStatistics CvodeIntegrator::statistics() const {
   }
   if (!root_info_.empty()) {
     check(CVodeGetNumGEvals(h_->mem, &v), "CVodeGetNumGEvals");
-    s.root_evals += v;
+    s.root_evals += v + step_end_root_evals_;
   }
   s.roots_found = roots_found_;
   return s;

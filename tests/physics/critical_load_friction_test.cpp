@@ -42,28 +42,57 @@ IntegratorSettings tight() {
 
 // Pressed by a constant force F0 with drag only, the overlap obeys d delta/dt = 2 (F0 - k_n delta),
 // so F_n(t) = F0 + (F_n(0) - F0) exp(-2 k_n t) and F_n crosses F* = 1 at a known time.
-TEST(CriticalLoad, FrictionSwitchesOnWhenTheLoadCrossesFStarAtThePredictedTime) {
+struct SwitchOn {
+  double step_start = -1.0;  // of the step that ended at the switch
+  double time = -1.0;        // of the switch
+  double crossing = 0.0;     // predicted
+  double tolerance = 0.0;    // of a located crossing
+};
+
+SwitchOn switch_on_under_load(RestartPolicy restart) {
   const double f0 = 3.0;
   SuspensionDynamics system(pair_along_x(0.0), RateControl{0.0}, squeeze_terms(f0),
                             NeighbourSettings{0.5}, {}, FrictionParams{}, kn);
-  ASSERT_TRUE(system.has_friction());
-  CvodeIntegrator integrator(system, tight(), 0.0, system.initial_state());
-  const double t_cross = -std::log(1.0 - 1.0 / f0) / (2.0 * kn);
-  double t_event = -1.0;
-  while (integrator.time() < 10.0 * t_cross) {
-    const auto r = integrator.step(10.0 * t_cross);
-    if (r == CvodeIntegrator::StepResult::root && t_event < 0) t_event = integrator.time();
+  EXPECT_TRUE(system.has_friction());
+  IntegratorSettings settings = tight();
+  settings.restart = restart;
+  CvodeIntegrator integrator(system, settings, 0.0, system.initial_state());
+  SwitchOn out;
+  out.crossing = -std::log(1.0 - 1.0 / f0) / (2.0 * kn);
+  // To within what the positions' accuracy (rtol a) allows in F_n = k_n overlap:
+  // dt = k_n rtol / (dF_n/dt), dF_n/dt = 2 k_n (F0 - F*).
+  out.tolerance = 10.0 * kn * settings.rtol / (2.0 * kn * (f0 - 1.0));
+  while (integrator.time() < 10.0 * out.crossing) {
+    const double start = integrator.time();
+    const auto r = integrator.step(10.0 * out.crossing);
+    if (r == CvodeIntegrator::StepResult::root && out.time < 0) {
+      out.time = integrator.time();
+      out.step_start = start;
+    }
     integrator.handle_roots();
     if (r == CvodeIntegrator::StepResult::reached) break;
   }
-  // Located to within what the positions' accuracy (rtol a) allows in F_n = k_n overlap:
-  // dt = k_n rtol / (dF_n/dt), dF_n/dt = 2 k_n (F0 - F*).
-  EXPECT_NEAR(t_event, t_cross, 10.0 * kn * tight().rtol / (2.0 * kn * (f0 - 1.0)));
   EXPECT_EQ(system.events().friction_on, 1);
   EXPECT_EQ(system.events().friction_off, 0);
   const Observation o = system.observe(integrator.time(), integrator.state());
   EXPECT_EQ(o.frictional_by_type[2], 1u);
   EXPECT_EQ(contact_fractions(o).f, 1.0);
+  return out;
+}
+
+// Switch-on makes only the spring's rate jump. Where CVODE restarts at it (on_jumps), the switch
+// is located at the crossing; where it does not (the default), CVODE's step goes on to its end
+// with the old rate whatever time the switch is given, so the switch is made at the end of the
+// step that crosses, unlocated.
+TEST(CriticalLoad, FrictionSwitchesOnWhenTheLoadCrossesFStarAtThePredictedTime) {
+  const SwitchOn located = switch_on_under_load(RestartPolicy::on_jumps);
+  EXPECT_NEAR(located.time, located.crossing, located.tolerance);
+
+  const SwitchOn step_end = switch_on_under_load(RestartPolicy::on_state_jumps);
+  EXPECT_LT(step_end.step_start, step_end.crossing + step_end.tolerance);
+  EXPECT_GT(step_end.time, step_end.crossing - step_end.tolerance);
+  // It is a step's end, not the crossing: CVODE did not locate it.
+  EXPECT_GT(step_end.time - step_end.crossing, 100.0 * step_end.tolerance);
 }
 
 TEST(CriticalLoad, FrictionSwitchesOffWhenTheLoadFallsBelowFStarAndTheSpringIsZeroed) {

@@ -68,6 +68,7 @@ class SuspensionDynamics final : public OdeSystem {
   std::size_t root_count() const override { return 2 * slots_.size(); }
   void roots(double t, std::span<const double> y, std::span<double> g) override;
   void root_directions(std::span<int> direction) const override;
+  void root_jumps(std::span<EventJump> jump) const override;
   EventJump on_roots(double t, std::span<double> y, std::span<const int> which) override;
 
   using EventCounts = FrictionEventCounts;

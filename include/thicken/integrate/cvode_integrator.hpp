@@ -21,7 +21,8 @@ class CvodeIntegrator final : public Integrator {
   CvodeIntegrator& operator=(const CvodeIntegrator&) = delete;
 
   // One internal step towards t_stop (see Integrator::step). After StepResult::root the step
-  // ends at the located root.
+  // ends at a located root, or at its own end where a root not located (OdeSystem::root_jumps:
+  // a switch this integrator does not restart at) is past zero.
   StepResult step(double t_stop = std::numeric_limits<double>::infinity()) override;
   void handle_roots() override;
   void output_reached() override { steps_since_stop_ = 0; }
@@ -44,7 +45,9 @@ class CvodeIntegrator final : public Integrator {
  private:
   struct Handles;
   void create(double t0, double first_step);  // makes h_ for the current y_, system_, settings_
-  void update_root_directions();
+  void update_root_directions();              // and which roots CVODE locates
+  bool restarts_at(EventJump jump) const;
+  bool mark_step_end_roots();  // sets root_info_ for the unlocated roots past zero at (t_, y_)
   std::unique_ptr<Handles> h_;
   OdeSystem& system_;
   IntegratorSettings settings_;
@@ -54,6 +57,12 @@ class CvodeIntegrator final : public Integrator {
   IntegratorStatistics before_restart_;
   std::vector<int> root_info_;
   std::vector<int> root_direction_;
+  std::vector<EventJump> root_jump_;
+  std::vector<char> located_;  // CVODE locates g_k; the others are checked at step ends
+  std::size_t unlocated_ = 0;
+  std::vector<double> g_;  // the roots' true values at g_time_ (see CvodeCallbacks::roots)
+  double g_time_ = std::numeric_limits<double>::quiet_NaN();
+  long step_end_root_evals_ = 0;  // since the last restart
   long roots_found_ = 0;
   bool root_pending_ = false;
   long steps_since_stop_ = 0;

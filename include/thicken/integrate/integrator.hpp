@@ -20,7 +20,7 @@ struct IntegratorStatistics {
   long nonlinear_failures = 0;
   long linear_iterations = 0;
   long root_evals = 0;
-  long roots_found = 0;  // steps that ended at (CVODE) or past (fixed step) a root
+  long roots_found = 0;  // steps that ended at a located root or past a step-end one
   long restarts = 0;     // CVodeReInit calls and re-creations
 };
 

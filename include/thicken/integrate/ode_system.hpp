@@ -46,9 +46,19 @@ class OdeSystem {
   virtual void root_directions(std::span<int> direction) const {
     for (int& d : direction) d = 0;
   }
-  // Called at a located root; which[k] = +1 / -1 for g_k crossing upward / downward, 0 if not.
-  // May change the discrete state, and y only when it returns EventJump::state. Says what the
-  // switch did, so that the integrator can restart by IntegratorSettings::restart.
+  // What the switch at each g_k's root does (see on_roots), asked with root_directions. An
+  // integrator that does not restart at a switch carries on from the end of its step, where the
+  // switch then takes effect whenever it was located: so it need not locate it, and may instead
+  // check at each step's end whether g_k is on the watched side of zero (g_k > 0 for +1, g_k < 0
+  // for -1; a root watched both ways is always located). A switch must therefore leave its own
+  // new functions on their unwatched sides. Default: every switch a jump in y (all located).
+  virtual void root_jumps(std::span<EventJump> jump) const {
+    for (EventJump& j : jump) j = EventJump::state;
+  }
+  // Called at a root (located, or found at a step's end); which[k] = +1 / -1 for g_k crossing
+  // upward / downward, 0 if not. May change the discrete state, and y only when it returns
+  // EventJump::state. Says what the switch did, so that the integrator can restart by
+  // IntegratorSettings::restart.
   virtual EventJump on_roots(double /*t*/, std::span<double> /*y*/,
                              std::span<const int> /*which*/) {
     return EventJump::none;

@@ -83,6 +83,80 @@ TEST(CvodeIntegrator, RestartPolicyDecidesWhetherAJumpInFRestarts) {
   }
 }
 
+// y' = 1 until y reaches 1, then y' = 2: a switch that makes only f jump (watched upwards; after
+// it the function is -1, on its unwatched side). It declares itself as `declared` to the
+// integrator (OdeSystem::root_jumps), which decides whether CVODE locates it.
+class Ramp : public OdeSystem {
+ public:
+  explicit Ramp(EventJump declared) : declared_(declared) {}
+  std::size_t dimension() const override { return 1; }
+  void rhs(double, std::span<const double>, std::span<double> ydot) override {
+    ydot[0] = switched ? 2.0 : 1.0;
+  }
+  std::size_t root_count() const override { return 1; }
+  void roots(double, std::span<const double> y, std::span<double> g) override {
+    g[0] = switched ? -1.0 : y[0] - 1.0;
+  }
+  void root_directions(std::span<int> direction) const override { direction[0] = +1; }
+  void root_jumps(std::span<EventJump> jump) const override { jump[0] = declared_; }
+  EventJump on_roots(double t, std::span<double>, std::span<const int> which) override {
+    if (which[0] == +1 && !switched) {
+      switched = true;
+      switch_time = t;
+    }
+    return EventJump::rate;
+  }
+  EventJump declared_;
+  bool switched = false;
+  double switch_time = -1.0;
+};
+
+struct RampRun {
+  double switch_time, y_end;
+  IntegratorStatistics stats;
+};
+
+RampRun run_ramp(EventJump declared, RestartPolicy policy) {
+  Ramp sys(declared);
+  IntegratorSettings s;
+  s.rtol = 1e-10;
+  s.atol = 1e-14;
+  s.restart = policy;
+  s.max_step = 0.05;  // so that the crossing falls well inside a step
+  std::vector<double> y0 = {0.0};
+  CvodeIntegrator integ(sys, s, 0.0, y0);
+  integ.advance_to(2.0);
+  EXPECT_TRUE(sys.switched);
+  return {sys.switch_time, integ.state()[0], integ.statistics()};
+}
+
+TEST(CvodeIntegrator, ASwitchWithoutRestartIsMadeAtTheEndOfTheStepThatCrossesUnlocated) {
+  // Restarted at (on_jumps): located at t = 1, and y(2) = 1 + 2 (2 - 1).
+  const RampRun located = run_ramp(EventJump::rate, RestartPolicy::on_jumps);
+  EXPECT_NEAR(located.switch_time, 1.0, 1e-8);
+  EXPECT_NEAR(located.y_end, 3.0, 1e-8);
+  EXPECT_EQ(located.stats.restarts, 1);
+
+  // Not restarted at (on_state_jumps): found at the end of the step that crosses, and the
+  // trajectory is that of a switch there, y(2) = t_e + 2 (2 - t_e).
+  const RampRun step_end = run_ramp(EventJump::rate, RestartPolicy::on_state_jumps);
+  EXPECT_GT(step_end.switch_time, 1.0 + 1e-6);
+  EXPECT_LE(step_end.switch_time, 1.05);
+  EXPECT_NEAR(step_end.y_end, step_end.switch_time + 2.0 * (2.0 - step_end.switch_time), 1e-8);
+  EXPECT_EQ(step_end.stats.restarts, 0);
+  EXPECT_EQ(step_end.stats.roots_found, 1);
+
+  // Located (declared a jump in y) but then not restarted, because the switch turns out to move
+  // f only: CVODE still goes on from the end of its step, so the trajectory is the same to the
+  // last bit, and only the location cost more root evaluations.
+  const RampRun located_unused = run_ramp(EventJump::state, RestartPolicy::on_state_jumps);
+  EXPECT_NEAR(located_unused.switch_time, 1.0, 1e-8);
+  EXPECT_EQ(located_unused.y_end, step_end.y_end);
+  EXPECT_EQ(located_unused.stats.steps, step_end.stats.steps);
+  EXPECT_EQ(located_unused.stats.rhs_evals, step_end.stats.rhs_evals);
+  EXPECT_GT(located_unused.stats.root_evals, step_end.stats.root_evals);
+}
+
 TEST(CvodeIntegrator, ExceptionInRightHandSideSurfacesAsItself) {
   Decay sys(1.0);
   std::vector<double> y0 = {1.0};
