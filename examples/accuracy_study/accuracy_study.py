@@ -3,7 +3,7 @@
 
     /usr/bin/python3 examples/accuracy_study/accuracy_study.py SCENE.toml --out DIR
         [--warmup 0.2 | --start CONFIG.xyz] [--horizon 0.02] [--window 0] [--repeat 1] [--quick]
-        [--only LABEL,...] [--thicken build/thicken]
+        [--only LABEL,...] [--also 'LABEL:KEY=VALUE;KEY=VALUE' ...] [--thicken build/thicken]
 
 1. A warm-up run of SCENE (strain --warmup) gives the starting configuration DIR/start.xyz
    (springs start relaxed: the configuration carries positions only). --start uses a stored
@@ -12,7 +12,9 @@
    --window > 0, by --window as well (steady-state observable error): CVODE BDF and Adams over rtol,
    the restart policies, and the fixed-step baseline (Euler, midpoint) over disp_max. The
    reference is BDF at the tightest rtol. --only keeps the settings whose labels start with one
-   of the given prefixes (the reference always runs). The window runs skip `every_event`, which
+   of the given prefixes (the reference always runs); --also adds a setting of one's own (TOML
+   values for [integrator] keys, e.g. 'bdf 1e-3 ss30:method="bdf";rtol=1e-3;spring_scale=30'),
+   run after the chosen ones. The window runs skip `every_event`, which
    costs hundreds of times the default on friction scenes.
 3. Errors: position_rms (RMS over particles of the distance to the reference at the horizon, in
    a), stress_rms (RMS difference of the eta_r history over the horizon, relative to the
@@ -145,6 +147,8 @@ def main():
     p.add_argument("--quick", action="store_true", help="fewer settings")
     p.add_argument("--start", help="a stored starting configuration instead of the warm-up")
     p.add_argument("--only", help="comma-separated label prefixes of the settings to run")
+    p.add_argument("--also", action="append", default=[],
+                   help="an extra setting, LABEL:KEY=VALUE;KEY=VALUE ([integrator] keys)")
     a = p.parse_args()
     with open(a.scene) as f:
         base = f.read()
@@ -162,6 +166,12 @@ def main():
     if a.only:
         prefixes = a.only.split(",")
         chosen = chosen[:1] + [c for c in chosen[1:] if c[0].startswith(tuple(prefixes))]
+    for extra in a.also:
+        label, sep, pairs = extra.partition(":")
+        keys = dict(kv.split("=", 1) for kv in pairs.split(";") if "=" in kv)
+        if not sep or not label or not keys:
+            p.error(f"--also {extra!r}: expected LABEL:KEY=VALUE;KEY=VALUE")
+        chosen.append((label, keys))
     for label, keys in chosen:
         d = os.path.join(a.out, label.replace(" ", "_"))
         walls = []
