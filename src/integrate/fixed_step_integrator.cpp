@@ -71,7 +71,9 @@ Integrator::StepResult FixedStepIntegrator::step(double t_stop) {
           "the state is not finite at t = " + std::to_string(t_ + dt) + "; lower disp_max");
   t_ = bounded && t_stop - t_ <= dt ? t_stop : t_ + dt;
   ++stats_.steps;
-  // Events at the step's end: a watched sign change over the step.
+  // Events at the step's end: a watched sign change over the step, or a function watched one way
+  // that is past zero (a switch leaves its new functions on their unwatched sides, so only a
+  // switch missed at a restart, e.g. from a checkpoint inside the crossing step, is found so).
   if (!g_.empty()) {
     evaluate_roots(g_new_);
     which_.assign(g_.size(), 0);
@@ -79,8 +81,9 @@ Integrator::StepResult FixedStepIntegrator::step(double t_stop) {
     for (std::size_t k = 0; k < g_.size(); ++k) {
       const bool up = g_[k] < 0.0 && g_new_[k] >= 0.0;
       const bool down = g_[k] > 0.0 && g_new_[k] <= 0.0;
-      if ((up && direction_[k] >= 0) || (down && direction_[k] <= 0)) {
-        which_[k] = up ? 1 : -1;
+      const bool past = direction_[k] * g_new_[k] > 0.0;  // on the watched side of a one-way root
+      if ((up && direction_[k] >= 0) || (down && direction_[k] <= 0) || past) {
+        which_[k] = up || (past && direction_[k] > 0) ? 1 : -1;
         any = true;
       }
     }

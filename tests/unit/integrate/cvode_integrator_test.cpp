@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "support/ramp_system.hpp"
 #include "thicken/core/error.hpp"
 #include "thicken/integrate/cvode_integrator.hpp"
 
@@ -83,41 +84,13 @@ TEST(CvodeIntegrator, RestartPolicyDecidesWhetherAJumpInFRestarts) {
   }
 }
 
-// y' = 1 until y reaches 1, then y' = 2: a switch that makes only f jump (watched upwards; after
-// it the function is -1, on its unwatched side). It declares itself as `declared` to the
-// integrator (OdeSystem::root_jumps), which decides whether CVODE locates it.
-class Ramp : public OdeSystem {
- public:
-  explicit Ramp(EventJump declared) : declared_(declared) {}
-  std::size_t dimension() const override { return 1; }
-  void rhs(double, std::span<const double>, std::span<double> ydot) override {
-    ydot[0] = switched ? 2.0 : 1.0;
-  }
-  std::size_t root_count() const override { return 1; }
-  void roots(double, std::span<const double> y, std::span<double> g) override {
-    g[0] = switched ? -1.0 : y[0] - 1.0;
-  }
-  void root_directions(std::span<int> direction) const override { direction[0] = +1; }
-  void root_jumps(std::span<EventJump> jump) const override { jump[0] = declared_; }
-  EventJump on_roots(double t, std::span<double>, std::span<const int> which) override {
-    if (which[0] == +1 && !switched) {
-      switched = true;
-      switch_time = t;
-    }
-    return EventJump::rate;
-  }
-  EventJump declared_;
-  bool switched = false;
-  double switch_time = -1.0;
-};
-
 struct RampRun {
   double switch_time, y_end;
   IntegratorStatistics stats;
 };
 
 RampRun run_ramp(EventJump declared, RestartPolicy policy) {
-  Ramp sys(declared);
+  testing::RampSystem sys(declared);
   IntegratorSettings s;
   s.rtol = 1e-10;
   s.atol = 1e-14;

@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "support/ramp_system.hpp"
 #include "thicken/integrate/fixed_step_integrator.hpp"
 
 namespace thicken {
@@ -67,6 +68,28 @@ TEST(FixedStepIntegrator, EventsSwitchAtTheEndOfTheCrossingStep) {
   EXPECT_EQ(stats.restarts, 0);
   EXPECT_EQ(stats.rhs_evals, stats.steps);                    // Euler: one right-hand side per step
   EXPECT_NEAR(static_cast<double>(stats.steps), 200.0, 2.0);  // dt = disp_max
+}
+
+// An integrator made where a one-way root is already past zero (a restart from a checkpoint taken
+// inside the step that crossed it, before the switch was applied) switches at its first step;
+// only looking for sign changes would lose that switch for good.
+TEST(FixedStepIntegrator, ASwitchAlreadyDueAtTheStartIsMadeAtTheFirstStep) {
+  for (double y0 : {0.5, 1.5}) {
+    testing::RampSystem sys;
+    IntegratorSettings s;
+    s.method = IntegrationMethod::euler;
+    s.disp_max = 1e-2;
+    s.max_step = 0.01;
+    const std::vector<double> y = {y0};
+    FixedStepIntegrator integ(sys, s, 0.0, y);
+    integ.advance_to(1.0);
+    ASSERT_TRUE(sys.switched) << "y0 = " << y0;
+    if (y0 > 1.0)
+      EXPECT_NEAR(sys.switch_time, 0.01, 1e-12);  // the end of the first step
+    else
+      EXPECT_NEAR(sys.switch_time, 0.5, 0.011);  // the crossing step, as before
+    EXPECT_EQ(integ.statistics().roots_found, 1);
+  }
 }
 
 TEST(FixedStepIntegrator, InterpolatesLinearlyInsideTheLastStep) {
