@@ -211,9 +211,8 @@ bool CvodeIntegrator::mark_step_end_roots() {
   bool any = false;
   for (std::size_t k = 0; k < located_.size(); ++k) {
     if (located_[k]) continue;
-    const int d = root_direction_[k];
-    if ((d > 0 && g_[k] > 0.0) || (d < 0 && g_[k] < 0.0)) {
-      root_info_[k] = d;
+    if (past_watched_zero(root_direction_[k], g_[k])) {
+      root_info_[k] = root_direction_[k];
       any = true;
     }
   }

@@ -81,7 +81,7 @@ Integrator::StepResult FixedStepIntegrator::step(double t_stop) {
     for (std::size_t k = 0; k < g_.size(); ++k) {
       const bool up = g_[k] < 0.0 && g_new_[k] >= 0.0;
       const bool down = g_[k] > 0.0 && g_new_[k] <= 0.0;
-      const bool past = direction_[k] * g_new_[k] > 0.0;  // on the watched side of a one-way root
+      const bool past = past_watched_zero(direction_[k], g_new_[k]);
       if ((up && direction_[k] >= 0) || (down && direction_[k] <= 0) || past) {
         which_[k] = up || (past && direction_[k] > 0) ? 1 : -1;
         any = true;

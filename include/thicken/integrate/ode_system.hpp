@@ -11,6 +11,12 @@ namespace thicken {
 // (and so in f).
 enum class EventJump { none, rate, state };
 
+// Whether g is on the watched side of zero of a root watched one way (+1: g > 0, -1: g < 0): where
+// a switch not located is made (OdeSystem::root_jumps). Never for a root watched both ways (0).
+inline bool past_watched_zero(int direction, double g) {
+  return direction * g > 0.0;
+}
+
 class OdeSystem {
  public:
   virtual ~OdeSystem() = default;
