@@ -46,7 +46,9 @@ def settings(quick):
     """(label, integrator keys) for every setting of the study; the first is the reference."""
     rtols = [1e-2, 1e-3, 1e-4, 1e-5, 1e-6] if quick else [1e-2, 1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8]
     disps = [1e-2, 1e-3, 1e-4] if quick else [1e-2, 1e-3, 1e-4, 1e-5]
-    out = [("reference bdf 1e-9", {"method": '"bdf"', "rtol": "1e-9"})]
+    # The reference pins CVODE's own tight Krylov tolerance, whatever the scene's default.
+    out = [("reference bdf 1e-9",
+            {"method": '"bdf"', "rtol": "1e-9", "linear_convergence": "0.05"})]
     out += [(f"bdf {r:g}", {"method": '"bdf"', "rtol": f"{r:g}"}) for r in rtols]
     out += [(f"adams {r:g}", {"method": '"adams"', "rtol": f"{r:g}"}) for r in rtols[:4]]
     for policy in ("on_jumps", "every_event"):

@@ -166,6 +166,7 @@ void CvodeIntegrator::create(double t0, double first_step) {
     h_->ls = check_ptr(SUNLinSol_SPGMR(h_->y, SUN_PREC_NONE, 0, h_->ctx), "SUNLinSol_SPGMR");
     check(CVodeSetLinearSolver(h_->mem, h_->ls, nullptr), "CVodeSetLinearSolver");
     check(CVodeSetJacTimesRhsFn(h_->mem, &CvodeCallbacks::jacobian_rhs), "CVodeSetJacTimesRhsFn");
+    check(CVodeSetEpsLin(h_->mem, settings_.linear_convergence), "CVodeSetEpsLin");
   } else {
     // Adams for non-stiff problems: fixed-point (functional) iteration, no linear solve.
     h_->nls = check_ptr(SUNNonlinSol_FixedPoint(h_->y, 0, h_->ctx), "SUNNonlinSol_FixedPoint");

@@ -529,9 +529,9 @@ NeighbourSettings parse_neighbours(const TableReader& top) {
 }
 
 IntegratorSettings parse_integrator(const TableReader& top) {
-  const auto t =
-      top.table("integrator", {"method", "rtol", "atol", "max_steps", "max_order", "max_step",
-                               "restart", "disp_max", "spring_scale", "nonlinear_convergence"});
+  const auto t = top.table(
+      "integrator", {"method", "rtol", "atol", "max_steps", "max_order", "max_step", "restart",
+                     "disp_max", "spring_scale", "nonlinear_convergence", "linear_convergence"});
   IntegratorSettings s;
   if (!t) return s;
   s.method = get_choice(*t, "method", method_names, s.method);
@@ -551,6 +551,8 @@ IntegratorSettings parse_integrator(const TableReader& top) {
   s.spring_scale = t->get<double>("spring_scale", number(above(0.0)), s.spring_scale);
   s.nonlinear_convergence = t->get<double>("nonlinear_convergence", number(open_closed(0.0, 1.0)),
                                            s.nonlinear_convergence);
+  s.linear_convergence =
+      t->get<double>("linear_convergence", number(open_closed(0.0, 1.0)), s.linear_convergence);
   return s;
 }
 
@@ -726,7 +728,8 @@ nlohmann::json to_json(const RunSetup& setup) {
         {"restart", std::string(name_of(restart_names, integrator.restart))},
         {"disp_max", integrator.disp_max},
         {"spring_scale", integrator.spring_scale},
-        {"nonlinear_convergence", integrator.nonlinear_convergence}}},
+        {"nonlinear_convergence", integrator.nonlinear_convergence},
+        {"linear_convergence", integrator.linear_convergence}}},
       {"force_balance",
        {{"solver", std::string(linear_solver_name(setup.force_balance.solver))},
         {"cg_tolerance", setup.force_balance.cg_tolerance},

@@ -51,6 +51,10 @@ struct IntegratorSettings {
   // CVODE's Newton (or fixed-point) convergence coefficient (CVodeSetNonlinConvCoef; CVODE's own
   // default 0.1), in (0, 1]: 0.3 saves 17 % of the right-hand sides at no loss of accuracy.
   double nonlinear_convergence = 0.3;
+  // GMRES's tolerance as a fraction of Newton's (CVodeSetEpsLin; CVODE's own default 0.05), in
+  // (0, 1]. Newton's own convergence test and the error test still decide each step, so a loose
+  // Krylov solve costs iterations of Newton, not accuracy (docs/accuracy.md).
+  double linear_convergence = 0.05;
 };
 
 }  // namespace thicken

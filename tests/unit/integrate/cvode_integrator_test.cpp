@@ -53,6 +53,43 @@ TEST(CvodeIntegrator, ExponentialDecayToTolerance) {
   }
 }
 
+// y_i' = -lambda_i y_i with lambda_i spread over four decades: BDF's Newton systems
+// (I - gamma J) have as many distinct eigenvalues, so unpreconditioned GMRES needs several
+// iterations to solve them tightly and fewer to solve them loosely.
+class StiffDiagonal : public OdeSystem {
+ public:
+  std::size_t dimension() const override { return 12; }
+  static double rate(std::size_t i) { return std::pow(10.0, 4.0 * static_cast<double>(i) / 11.0); }
+  void rhs(double, std::span<const double> y, std::span<double> ydot) override {
+    for (std::size_t i = 0; i < y.size(); ++i) ydot[i] = -rate(i) * y[i];
+  }
+};
+
+TEST(CvodeIntegrator, LooserKrylovToleranceTakesFewerLinearIterationsAtTheSameAccuracy) {
+  auto run = [](double linear_convergence) {
+    StiffDiagonal sys;
+    IntegratorSettings s;
+    s.rtol = 1e-6;
+    s.atol = 1e-12;
+    s.linear_convergence = linear_convergence;
+    std::vector<double> y0(sys.dimension(), 1.0);
+    CvodeIntegrator integ(sys, s, 0.0, y0);
+    integ.advance_to(1e-2);
+    double worst = 0.0;  // largest error relative to y_i(0) = 1
+    for (std::size_t i = 0; i < y0.size(); ++i)
+      worst =
+          std::max(worst, std::abs(integ.state()[i] - std::exp(-StiffDiagonal::rate(i) * 1e-2)));
+    const auto st = integ.statistics();
+    return std::pair{worst, static_cast<double>(st.linear_iterations) /
+                                static_cast<double>(st.nonlinear_iterations)};
+  };
+  const auto [tight_error, tight_per_newton] = run(0.05);
+  const auto [loose_error, loose_per_newton] = run(1.0);
+  EXPECT_LT(loose_per_newton, 0.8 * tight_per_newton);
+  EXPECT_LT(tight_error, 1e-7);  // global error of a few rtol
+  EXPECT_LT(loose_error, 1e-7);
+}
+
 TEST(CvodeIntegrator, RootIsLocatedAtTheExactTimeAndRestartsAreCounted) {
   Decay sys(1.0, 0.5);  // y = exp(-t) crosses 0.5 downward at t = ln 2
   IntegratorSettings s;

@@ -210,6 +210,22 @@ TEST(SceneFile, MaxOrderRangeDependsOnTheMethod) {
   EXPECT_TRUE(refused(modified("max_order = 3", "max_order = 13"), "integrator.max_order", "13"));
 }
 
+TEST(SceneFile, NewtonAndKrylovConvergenceFactorsAreReadAndRangeChecked) {
+  const std::string base = modified("max_step = 0.1",
+                                    "max_step = 0.1\nnonlinear_convergence = "
+                                    "0.2\nlinear_convergence = 0.5");
+  const thicken::RunSetup s = parse(base);
+  EXPECT_DOUBLE_EQ(s.integrator.nonlinear_convergence, 0.2);
+  EXPECT_DOUBLE_EQ(s.integrator.linear_convergence, 0.5);
+  EXPECT_DOUBLE_EQ(parse(minimal_scene).integrator.linear_convergence, 0.05);
+  EXPECT_TRUE(refused(modified("linear_convergence = 0.5", "linear_convergence = 0", base),
+                      "integrator.linear_convergence", "0"));
+  EXPECT_TRUE(refused(modified("linear_convergence = 0.5", "linear_convergence = 1.5", base),
+                      "integrator.linear_convergence", "1.5"));
+  EXPECT_TRUE(refused(modified("nonlinear_convergence = 0.2", "nonlinear_convergence = -1", base),
+                      "integrator.nonlinear_convergence", "-1"));
+}
+
 TEST(SceneFile, RefusesUnknownKeys) {
   EXPECT_TRUE(
       refused(modified("\n[particles]", "colour = \"red\"\n[particles]"), "colour", "\"red\""));
@@ -389,7 +405,8 @@ TEST(SceneFile, JsonEchoHasEveryKeyResolved) {
   EXPECT_EQ(j["terms"], nlohmann::json({{"stokes_drag", nlohmann::json::object()}}));
   EXPECT_EQ(j["neighbours"]["skin"], 1.0);
   EXPECT_EQ(j["integrator"]["method"], "bdf");
-  for (const char* key : {"rtol", "atol", "max_steps", "max_order", "max_step"})
+  for (const char* key : {"rtol", "atol", "max_steps", "max_order", "max_step",
+                          "nonlinear_convergence", "linear_convergence"})
     EXPECT_TRUE(j["integrator"].contains(key)) << key;
   EXPECT_EQ(j["run"]["strain"], 2.0);
   EXPECT_EQ(j["run"]["output_interval"], 0.01);
