@@ -81,7 +81,12 @@ void BlockLdlt::compute(const ResistanceMatrix& r) {
     l_[at] += p > q ? b.block : Mat6(b.block.transpose());  // stored as rows i, columns j
   }
   // Up-looking: L_ik = (R_ik - sum_{m<k} L_im D_m L_km^T) D_k^-1, D_i = R_ii - sum_k L_ik D_k
-  // L_ik^T.
+  // L_ik^T. Row i's products L_im D_m are kept (in w) as they are made: one 6x6 product per
+  // update instead of two.
+  std::size_t longest = 0;
+  for (std::size_t i = 0; i < n_; ++i)
+    longest = std::max(longest, row_begin_[i + 1] - row_begin_[i]);
+  std::vector<Mat6> w(longest);
   for (std::size_t i = 0; i < n_; ++i) {
     const std::size_t begin = row_begin_[i], end = row_begin_[i + 1];
     Mat6 d = d_[i];
@@ -96,11 +101,12 @@ void BlockLdlt::compute(const ResistanceMatrix& r) {
         } else if (column_[q] < column_[t]) {
           ++q;
         } else {
-          s.noalias() -= (l_[t] * d_[column_[t]]) * l_[q].transpose();
+          s.noalias() -= w[t - begin] * l_[q].transpose();
           ++t;
           ++q;
         }
       }
+      w[p - begin] = s;  // = L_ik D_k
       l_[p].noalias() = s * d_inverse_[k];
       d.noalias() -= l_[p] * s.transpose();  // L_ik D_k L_ik^T = L_ik s^T, since s = L_ik D_k
     }
