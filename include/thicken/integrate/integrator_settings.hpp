@@ -53,8 +53,9 @@ struct IntegratorSettings {
   double nonlinear_convergence = 0.3;
   // GMRES's tolerance as a fraction of Newton's (CVodeSetEpsLin; CVODE's own default 0.05), in
   // (0, 1]. Newton's own convergence test and the error test still decide each step, so a loose
-  // Krylov solve costs iterations of Newton, not accuracy (docs/accuracy.md).
-  double linear_convergence = 0.05;
+  // Krylov solve costs iterations of Newton, not accuracy: 0.5 takes 1.2-1.5x less CPU than 0.05
+  // on the paper's scene at the same errors (docs/accuracy.md, docs/performance.md).
+  double linear_convergence = 0.5;
 };
 
 }  // namespace thicken
