@@ -27,6 +27,9 @@ void factorise(benchmark::State& state) {
   thicken::BlockLdlt f;
   for (auto _ : state) f.compute(r);
   state.counters["L blocks"] = static_cast<double>(f.factor_blocks());
+  state.counters["updates"] = static_cast<double>(f.updates());
+  state.counters["R blocks"] = static_cast<double>(r.off_diagonal().size());
+  state.counters["model iterations"] = f.cost_in_iterations(r.off_diagonal().size());
 }
 
 void solve_one(benchmark::State& state) {

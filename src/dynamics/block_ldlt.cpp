@@ -87,6 +87,7 @@ void BlockLdlt::compute(const ResistanceMatrix& r) {
   for (std::size_t i = 0; i < n_; ++i)
     longest = std::max(longest, row_begin_[i + 1] - row_begin_[i]);
   std::vector<Mat6> w(longest);
+  updates_ = 0;
   for (std::size_t i = 0; i < n_; ++i) {
     const std::size_t begin = row_begin_[i], end = row_begin_[i + 1];
     Mat6 d = d_[i];
@@ -102,6 +103,7 @@ void BlockLdlt::compute(const ResistanceMatrix& r) {
           ++q;
         } else {
           s.noalias() -= w[t - begin] * l_[q].transpose();
+          ++updates_;
           ++t;
           ++q;
         }
@@ -117,6 +119,15 @@ void BlockLdlt::compute(const ResistanceMatrix& r) {
     d_[i] = d;
     d_inverse_[i] = llt.solve(Mat6::Identity());
   }
+}
+
+double BlockLdlt::cost_in_iterations(std::size_t matrix_blocks) const {
+  // In 6x6-by-6x6 products: compute's updates, its two products per block of L and about three
+  // per pivot; an iteration's 6x6-by-6 products (R's block rows, L, L^T, D^-1) are a sixth each.
+  const double blocks = static_cast<double>(column_.size()), n = static_cast<double>(n_);
+  const double compute = static_cast<double>(updates_) + 2.0 * blocks + 3.0 * n;
+  const double iteration = (2.0 * (static_cast<double>(matrix_blocks) + n) + 2.0 * blocks) / 6.0;
+  return compute / iteration;
 }
 
 void BlockLdlt::apply(const Eigen::VectorXd& x, Eigen::VectorXd& z) const {

@@ -91,6 +91,9 @@ class DirectSolver final : public ResistanceSolver {
 // transposed access: 1.75x faster solves than multiplying the stored upper triangle.
 class ConjugateGradient final : public ResistanceSolver {
  public:
+  // Staleness paid before a refactorisation, in factorisations: 2 was 1.16x faster than the
+  // iteration cap alone at N = 2000 and as fast as 1 or 4 at N = 500 (docs/performance.md).
+  static constexpr double kStaleFactorisations = 2.0;
   explicit ConjugateGradient(const ForceBalanceSettings& s)
       : settings_(s), lagged_(s.cg_preconditioner == CgPreconditioner::lagged_ldlt) {}
   std::string_view name() const override { return "cg"; }
@@ -99,13 +102,19 @@ class ConjugateGradient final : public ResistanceSolver {
     const auto t0 = Clock::now();
     const std::size_t n = r.particles();
     if (lagged_) {
-      // Refactorise only when the factor has aged: the last main solve needed too many
-      // iterations, or there is none for this size yet.
-      if (factor_.particles() != n || last_main_iterations_ > settings_.cg_refresh_iterations) {
+      // Refactorise when the factor has aged: the iterations its staleness has cost since it was
+      // made add up to kStaleFactorisations factorisations (rent or buy), or the last main solve
+      // needed more than cg_refresh_iterations, or there is none for this size yet. Costs are
+      // counted in operations, not timed, so runs stay deterministic.
+      if (factor_.particles() != n ||
+          stale_iterations_ >= kStaleFactorisations * factorisation_in_iterations_ ||
+          last_main_iterations_ > settings_.cg_refresh_iterations) {
         factor_.compute(r);
         ++stats_.symbolic_analyses;
         stats_.factor_non_zeros = 36 * (2 * factor_.factor_blocks() + n);
         last_main_iterations_ = 0;
+        stale_iterations_ = 0.0;
+        factorisation_in_iterations_ = factor_.cost_in_iterations(r.off_diagonal().size());
       }
     } else {
       inverse_diagonal_.resize(n);
@@ -195,6 +204,8 @@ class ConjugateGradient final : public ResistanceSolver {
     }
     stats_.cg_iterations += it;
     if (tolerance == settings_.cg_tolerance) last_main_iterations_ = it;
+    // An exact factor of this R would take one iteration (from a warm start that is not exact).
+    if (it > 1) stale_iterations_ += it - 1;
     ++stats_.solves;
     stats_.solve_seconds += seconds_since(t0);
   }
@@ -220,6 +231,8 @@ class ConjugateGradient final : public ResistanceSolver {
   bool lagged_;
   BlockLdlt factor_;
   int last_main_iterations_ = 0;
+  double stale_iterations_ = 0.0;             // iterations beyond one per solve since the factor
+  double factorisation_in_iterations_ = 0.0;  // what a factorisation costs, in CG iterations
   std::vector<Mat6> inverse_diagonal_;
   std::vector<std::size_t> row_begin_, fill_;
   std::vector<std::uint32_t> column_;

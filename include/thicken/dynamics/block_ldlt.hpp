@@ -23,11 +23,18 @@ class BlockLdlt {
   void apply(const Eigen::VectorXd& x, Eigen::VectorXd& z) const;
   std::size_t particles() const { return n_; }
   std::size_t factor_blocks() const { return column_.size(); }  // off-diagonal blocks of L
+  // The 6x6 updates L_im D_m L_km^T the last compute made.
+  std::size_t updates() const { return updates_; }
+  // What the last compute cost, in preconditioned CG iterations (an apply and a product with R,
+  // which has matrix_blocks off-diagonal blocks), counted in operations: within 25 % of the
+  // measured ratio (bench/resistance_kernels).
+  double cost_in_iterations(std::size_t matrix_blocks) const;
 
  private:
   void analyse(const ResistanceMatrix& r);
 
   std::size_t n_ = 0;
+  std::size_t updates_ = 0;
   std::vector<std::uint32_t> old_of_new_, new_of_old_;
   std::vector<std::size_t> row_begin_;  // row i of L: entries row_begin_[i] .. row_begin_[i+1]
   std::vector<std::uint32_t> column_;   // increasing within a row, all < i

@@ -1,11 +1,13 @@
 // The block LDL^T of R_FU (dynamics/block_ldlt): an exact solve on dense random configurations,
 // a clear refusal of a matrix that is not positive definite, and, as CG's lagged preconditioner,
 // exact in no iterations when fresh, a few when the configuration has drifted, and refactorised
-// once a solve needs more than cg_refresh_iterations.
+// once a solve needs more than cg_refresh_iterations or its staleness has cost two
+// factorisations.
 #include "thicken/dynamics/block_ldlt.hpp"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <random>
 
 #include "support/resistance_fixture.hpp"
@@ -85,6 +87,53 @@ TEST(BlockLdlt, AsLaggedPreconditionerItIsReusedWhileItWorksAndRefreshedWhenItDo
   solver->forget_history();
   solver->factorize(m2);
   EXPECT_EQ(solver->statistics().symbolic_analyses, 3);
+}
+
+// Rent or buy: a factor that has gone stale is kept until the iterations beyond one per solve
+// that it has cost add up to twice its own cost (BlockLdlt::cost_in_iterations), then made
+// afresh; a factor that needs one iteration per solve is kept for ever.
+TEST(BlockLdlt, AsLaggedPreconditionerItIsRefreshedOnceItsStalenessHasCostTwoFactorisations) {
+  const Configuration c = dense_configuration(150, 0.5, 5);
+  ForceBalanceSettings s;
+  s.cg_preconditioner = CgPreconditioner::lagged_ldlt;
+  s.cg_refresh_iterations = 1000;  // the iteration cap out of the way
+  auto solver = make_resistance_solver(s);
+  const ResistanceMatrix m0 = assemble(c, 0.2);
+  BlockLdlt reference;
+  reference.compute(m0);
+  const double budget = 2.0 * reference.cost_in_iterations(m0.off_diagonal().size());
+  ASSERT_GT(budget, 4.0);
+  Eigen::VectorXd x;
+
+  // The same matrix, new right-hand sides: one iteration each, never refreshed.
+  for (int k = 0; k < 50; ++k) {
+    solver->factorize(m0);
+    solver->solve(Eigen::VectorXd::Random(6 * 150), x);
+  }
+  EXPECT_LE(solver->statistics().cg_iterations, 50);
+  EXPECT_EQ(solver->statistics().symbolic_analyses, 1);
+
+  // Drifted by 1e-3 a: a few iterations per solve, refreshed at the first factorize after the
+  // excess reaches the budget, and not before.
+  const ResistanceMatrix m1 = assemble(moved(c, 1e-3, 2), 0.2);
+  double excess = 0.0;
+  int solves = 0;
+  while (excess < budget) {
+    solver->factorize(m1);
+    ASSERT_EQ(solver->statistics().symbolic_analyses, 1) << "refreshed early, after " << solves;
+    const long before = solver->statistics().cg_iterations;
+    const Eigen::VectorXd b = Eigen::VectorXd::Random(6 * 150);
+    solver->solve(b, x);
+    EXPECT_LT((dense(m1) * x - b).norm(), 1e-8 * b.norm());
+    excess += static_cast<double>(std::max(0L, solver->statistics().cg_iterations - before - 1));
+    ASSERT_LT(++solves, 1000);
+  }
+  EXPECT_GT(solves, 2);  // it took several stale solves to pay for two factorisations
+  solver->factorize(m1);
+  EXPECT_EQ(solver->statistics().symbolic_analyses, 2);
+  const long before = solver->statistics().cg_iterations;
+  solver->solve(Eigen::VectorXd::Random(6 * 150), x);
+  EXPECT_LE(solver->statistics().cg_iterations - before, 1);  // fresh again
 }
 
 }  // namespace
