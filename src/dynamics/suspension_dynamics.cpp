@@ -328,14 +328,9 @@ void SuspensionDynamics::solve_hydrodynamic() {
   const double contact_xz = contact_virial_xz();
   // Stresslets by reciprocity (R_SU = R_FE^T): E_hat : (-R_SU dU) = -(R_FE : E_hat) . dU, so
   // each part costs a dot product; only R_SE : E_hat needs a pass over the pairs.
-  const Mat3 e_hat = unit_shear_strain();
-  const Vec6 at_rest = Vec6::Zero();
   double strain_stresslet_xz = 0.0;
-  for (std::size_t p = 0; p < contributions_.hydrodynamics.size(); ++p) {
-    const auto& h = contributions_.hydrodynamics[p];
-    const auto* term = pair_terms_[contributions_.hydrodynamics_term[p]];
-    strain_stresslet_xz += term->pair_stresslet(h, at_rest, at_rest, e_hat)(0, 2);
-  }
+  for (const auto& h : contributions_.hydrodynamics)
+    strain_stresslet_xz += h.unit_strain_stresslet_xz;
   const double s_h =
       units::eta0 + (strain_stresslet_xz - forcing_strain_.dot(velocity_strain_)) / volume;
   const double s_c = (contact_xz - forcing_strain_.dot(velocity_contact_)) / volume;

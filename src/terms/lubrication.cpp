@@ -10,6 +10,8 @@ void Lubrication::pair_hydrodynamics(const PairGeometry& pair, PairHydrodynamics
       lubrication_coefficients(pair.radius_i, pair.radius_j, pair.reduced_gap(), params_.delta);
   out.resistance = pair_resistance(out.coefficients, pair.normal);
   out.unit_strain = strain_coupling(out.coefficients, pair.normal, unit_shear_strain());
+  out.unit_strain_stresslet_xz =
+      strain_stresslet(out.coefficients, pair.normal, unit_shear_strain())(kFlow, kGradient);
 }
 
 Mat3 Lubrication::pair_stresslet(const PairHydrodynamics& pair, const Vec6& velocity_i,

@@ -211,4 +211,16 @@ Mat3 pair_stresslet(const LubricationCoefficients& c, const Vec3& n, const Vec6&
   return s;
 }
 
+Mat3 strain_stresslet(const LubricationCoefficients& c, const Vec3& n, const Mat3& E) {
+  const Mat3 nn = n * n.transpose();
+  const Vec3 en = E * n;
+  const double nne = n.dot(en);
+  double xm = 0.0, ym = 0.0;
+  for (std::size_t ab : {k11, k12, k21, k22}) {
+    xm += c.XM[ab];
+    ym += c.YM[ab];
+  }
+  return 1.5 * nne * xm * nn + 2.0 * ym * (outer_sym(n, en) - nne * nn);
+}
+
 }  // namespace thicken

@@ -13,7 +13,8 @@ struct PairHydrodynamics {
   Vec3 normal = Vec3::Zero();  // from i to j
   LubricationCoefficients coefficients;
   PairResistance resistance;
-  StrainCoupling unit_strain;  // R_FE : E_hat for unit simple shear (E_xz = E_zx = 1/2)
+  StrainCoupling unit_strain;             // R_FE : E_hat for unit simple shear (E_xz = E_zx = 1/2)
+  double unit_strain_stresslet_xz = 0.0;  // (R_SE : E_hat)_xz, the same shear's stresslet
 };
 
 // The rate of strain of unit simple shear (M1): E_xz = E_zx = 1/2.

@@ -12,6 +12,7 @@
 #include <Eigen/Geometry>
 
 #include "thicken/core/units.hpp"
+#include "thicken/terms/pair_hydrodynamics.hpp"
 
 namespace thicken {
 namespace {
@@ -481,6 +482,21 @@ TEST(PairStresslet, StrainPartIsSymmetricAndDissipative) {
     EXPECT_NEAR(double_dot(e2, s1), double_dot(e1, s2), 1e-12 * s1.norm() * e2.norm());
     EXPECT_GE(double_dot(e1, s1), 0.0);
     EXPECT_LE((s1 - s1.transpose()).norm(), 1e-14 * s1.norm());
+  }
+}
+
+// The velocity-free shortcut stress control uses is the full stresslet of affinely moving spheres.
+TEST(PairStresslet, StrainStressletIsTheStressletAtZeroNonAffineVelocity) {
+  std::mt19937 rng(29);
+  for (const Radii& a : kRadii) {
+    SCOPED_TRACE(describe(a));
+    const auto c = lubrication_coefficients(a.i, a.j, kGap, kDelta);
+    for (int k = 0; k < 5; ++k) {
+      const Vec3 n = random_unit(rng);
+      const Mat3 e = k == 0 ? unit_shear_strain() : random_traceless_symmetric(rng);
+      const Mat3 full = pair_stresslet(c, n, Vec6::Zero(), Vec6::Zero(), e);
+      EXPECT_LE((strain_stresslet(c, n, e) - full).norm(), 1e-13 * full.norm());
+    }
   }
 }
 
