@@ -13,7 +13,8 @@
    the restart policies, and the fixed-step baseline (Euler, midpoint) over disp_max. The
    reference is BDF at the tightest rtol. --only keeps the settings whose labels start with one
    of the given prefixes (the reference always runs); --also adds a setting of one's own (TOML
-   values for [integrator] keys, e.g. 'bdf 1e-3 ss30:method="bdf";rtol=1e-3;spring_scale=30'),
+   values for [integrator] keys, e.g. 'bdf 1e-3 ss30:method="bdf";rtol=1e-3;spring_scale=30', or
+   TABLE.KEY for another table's, e.g. force_balance.cg_tolerance=1e-5),
    run after the chosen ones. The window runs skip `every_event`, which
    costs hundreds of times the default on friction scenes.
 3. Errors: position_rms (RMS over particles of the distance to the reference at the horizon, in
@@ -46,9 +47,11 @@ def settings(quick):
     """(label, integrator keys) for every setting of the study; the first is the reference."""
     rtols = [1e-2, 1e-3, 1e-4, 1e-5, 1e-6] if quick else [1e-2, 1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8]
     disps = [1e-2, 1e-3, 1e-4] if quick else [1e-2, 1e-3, 1e-4, 1e-5]
-    # The reference pins CVODE's own tight Krylov tolerance, whatever the scene's default.
+    # The reference pins CVODE's own tight Krylov tolerance and a tight force balance, whatever
+    # the scene's defaults.
     out = [("reference bdf 1e-9",
-            {"method": '"bdf"', "rtol": "1e-9", "linear_convergence": "0.05"})]
+            {"method": '"bdf"', "rtol": "1e-9", "linear_convergence": "0.05",
+             "force_balance.cg_tolerance": "1e-10"})]
     out += [(f"bdf {r:g}", {"method": '"bdf"', "rtol": f"{r:g}"}) for r in rtols]
     out += [(f"adams {r:g}", {"method": '"adams"', "rtol": f"{r:g}"}) for r in rtols[:4]]
     for policy in ("on_jumps", "every_event"):
@@ -60,7 +63,14 @@ def settings(quick):
 
 
 def scene_with(base_text, start, integrator, strain, interval):
-    """The base scene starting from `start`, with the given integrator keys and run length."""
+    """The base scene starting from `start`, with the given integrator keys and run length.
+    A key TABLE.KEY goes to [TABLE] instead (e.g. force_balance.cg_tolerance)."""
+    other = {}
+    for k, v in integrator.items():
+        if "." in k:
+            table, key = k.rsplit(".", 1)
+            other.setdefault(f"[{table}]", []).append(f"{key} = {v}")
+    integrator = {k: v for k, v in integrator.items() if "." not in k}
     out, section, skip = [], None, False
     for line in base_text.splitlines():
         s = line.strip()
@@ -74,10 +84,16 @@ def scene_with(base_text, start, integrator, strain, interval):
                 continue
             if skip:
                 continue
+            if section in other:
+                out.append(line)
+                out += other.pop(section)
+                continue
         elif section == "[particles]" and start:
             continue
         if not skip:
             out.append(line)
+    for table, lines in other.items():
+        out += [table] + lines
     out.append("[integrator]")
     out += [f"{k} = {v}" for k, v in integrator.items()]
     out.append("max_steps = 100000000")

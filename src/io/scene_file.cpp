@@ -561,10 +561,10 @@ ForceBalanceSettings parse_force_balance(const TableReader& top) {
       "force_balance", {"solver", "cg_tolerance", "cg_probe_tolerance", "cg_max_iterations",
                         "cg_preconditioner", "cg_refresh_iterations", "freeze_probe_resistance"});
   ForceBalanceSettings s;
-  s.cg_probe_tolerance = 0.0;  // not given: parse_scene derives it from rtol
+  s.cg_tolerance = s.cg_probe_tolerance = 0.0;  // not given: parse_scene derives them from rtol
   if (!t) return s;
   s.solver = get_choice(*t, "solver", linear_solver_names, s.solver);
-  s.cg_tolerance = t->get<double>("cg_tolerance", number(open(0.0, 1.0)), s.cg_tolerance);
+  s.cg_tolerance = t->get<double>("cg_tolerance", number(open(0.0, 1.0)), 0.0);
   s.cg_probe_tolerance = t->get<double>("cg_probe_tolerance", number(open(0.0, 1.0)), 0.0);
   s.cg_max_iterations = t->get<int>("cg_max_iterations", integer(at_least(1)), s.cg_max_iterations);
   s.cg_preconditioner =
@@ -686,7 +686,11 @@ RunSetup parse_scene(std::string_view text, std::string_view origin,
   setup.neighbours = parse_neighbours(top);
   setup.integrator = parse_integrator(top);
   setup.force_balance = parse_force_balance(top);
-  // Probes need a solve error well below rtol, not below cg_tolerance (docs/performance.md).
+  // A velocity error of 0.01 rtol moves a particle by 0.01 rtol of its step: far inside the error
+  // test (the accuracy study finds the same errors as with 1e-8, docs/accuracy.md). Probes need
+  // no more than that either (docs/performance.md).
+  if (setup.force_balance.cg_tolerance == 0.0)
+    setup.force_balance.cg_tolerance = 0.01 * setup.integrator.rtol;
   if (setup.force_balance.cg_probe_tolerance == 0.0)
     setup.force_balance.cg_probe_tolerance =
         std::max(setup.force_balance.cg_tolerance, 0.01 * setup.integrator.rtol);

@@ -24,7 +24,9 @@ enum class CgPreconditioner { block_jacobi, lagged_ldlt };
 
 struct ForceBalanceSettings {
   LinearSolverKind solver = LinearSolverKind::cg;  // fastest measured (docs/performance.md)
-  double cg_tolerance = 1e-8;  // relative residual |R x - b| / |b| at which CG stops, in (0, 1)
+  // Relative residual |R x - b| / |b| at which CG stops, in (0, 1). Scene files default it to
+  // 0.01 rtol (io/scene_file).
+  double cg_tolerance = 1e-8;
   // The same for the solves of CVODE's Jacobian-vector difference quotients (probes), which need
   // less: a probe perturbs the state by about one error-test tolerance, so a solve error well
   // below rtol keeps J v accurate. In (0, 1). Scene files default it to

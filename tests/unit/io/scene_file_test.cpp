@@ -491,6 +491,24 @@ TEST(SceneFile, StressControlLubricationFrictionAndForceBalanceParse) {
   EXPECT_EQ(json["integrator"]["restart"], "every_event");
 }
 
+// Not given, both CG tolerances follow rtol (a velocity error of 0.01 rtol); given, they are kept.
+TEST(SceneFile, CgTolerancesDefaultToAHundredthOfRtol) {
+  const std::string derived = with("cg_tolerance = 1e-10\n", "");
+  const RunSetup d = parse_scene(derived, "test.toml");
+  EXPECT_DOUBLE_EQ(d.force_balance.cg_tolerance, 0.01 * d.integrator.rtol);
+  EXPECT_DOUBLE_EQ(d.force_balance.cg_probe_tolerance, 0.01 * d.integrator.rtol);
+  std::string tight_text = derived;
+  tight_text.insert(tight_text.find("restart"), "rtol = 1e-6\n");
+  const RunSetup tight = parse_scene(tight_text, "test.toml");
+  EXPECT_DOUBLE_EQ(tight.force_balance.cg_tolerance, 1e-8);
+  const RunSetup given = parse_scene(kStressScene, "test.toml");
+  EXPECT_DOUBLE_EQ(given.force_balance.cg_tolerance, 1e-10);
+  EXPECT_DOUBLE_EQ(given.force_balance.cg_probe_tolerance, 0.01 * given.integrator.rtol);
+  const RunSetup both =
+      parse_scene(with("cg_tolerance = 1e-10", "cg_probe_tolerance = 1e-3"), "test.toml");
+  EXPECT_DOUBLE_EQ(both.force_balance.cg_probe_tolerance, 1e-3);
+}
+
 TEST(SceneFile, FrictionWithMuZeroIsNoTermAndNeedsTheContactSpring) {
   const RunSetup none = parse_scene(with("mu = 0.5", "mu = 0"), "test.toml");
   for (const auto& t : none.scene.terms) EXPECT_FALSE(std::holds_alternative<FrictionParams>(t));
