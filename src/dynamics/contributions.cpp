@@ -18,15 +18,20 @@ void Contributions::reset(std::size_t particles, std::size_t pair_terms) {
 
 void accumulate_pair_forces(std::span<const InteractionTerm* const> pair_terms,
                             std::span<const NeighbourPair> pairs, const PairInputs& in,
-                            bool want_virial, Contributions& out, bool skip_resistance) {
+                            bool want_virial, Contributions& out, bool skip_resistance,
+                            std::span<const double> reach_squared) {
+  const bool screened = reach_squared.size() == pairs.size();
   PairGeometry g;
-  for (const NeighbourPair& p : pairs) {
+  for (std::size_t n = 0; n < pairs.size(); ++n) {
+    const NeighbourPair& p = pairs[n];
+    g.separation = in.box->separation(in.position[p.i], in.position[p.j], in.strain);
+    const double distance2 = g.separation.squaredNorm();
+    if (screened && !(distance2 < reach_squared[n])) continue;
     g.i = p.i;
     g.j = p.j;
     g.radius_i = in.radius[p.i];
     g.radius_j = in.radius[p.j];
-    g.separation = in.box->separation(in.position[p.i], in.position[p.j], in.strain);
-    g.distance = g.separation.norm();
+    g.distance = std::sqrt(distance2);
     g.gap = g.distance - (g.radius_i + g.radius_j);
     bool acted_on = false;
     for (const InteractionTerm* term : pair_terms)

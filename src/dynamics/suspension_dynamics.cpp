@@ -242,7 +242,8 @@ void SuspensionDynamics::evaluate(std::span<const double> y, bool want_stress) {
     contributions_.reset(particles_.size(), pair_terms_.size());
     const PairInputs in{r, particles_.radius, particles_.species, &box_, gamma};
     accumulate_pair_forces(pair_terms_, neighbours_.pairs(), in,
-                           want_stress || is_stress_controlled(), contributions_, frozen_);
+                           want_stress || is_stress_controlled(), contributions_, frozen_,
+                           neighbours_.reach_squared());
   }
   // A trial state beyond the slots' skin: CVODE retries with a smaller step.
   if (friction_ && slot_list_.needs_rebuild(r, gamma))

@@ -191,6 +191,12 @@ void NeighbourList::build(std::span<const Vec3> positions, std::span<const doubl
   }
   // Unique images make duplicates impossible; this guards against rounding at the ghost margin.
   pairs_.erase(std::unique(pairs_.begin(), pairs_.end()), pairs_.end());
+  reach_squared_.resize(pairs_.size());
+  for (std::size_t p = 0; p < pairs_.size(); ++p) {
+    const double ai = radius[pairs_[p].i], aj = radius[pairs_[p].j];
+    const double reach = ai + aj + range_(ai, aj);
+    reach_squared_[p] = reach * reach;
+  }
 
   built_positions_.assign(positions.begin(), positions.end());
   built_strain_ = strain;

@@ -42,8 +42,11 @@ struct PairInputs {
 // Accumulates into out (call out.reset first). When want_virial is false the virial is skipped.
 // Resistance terms (lubrication) add their pair hydrodynamics instead of a force, unless
 // skip_resistance (a Jacobian probe with the resistance frozen needs the forces only).
+// reach_squared, if given, is NeighbourList::reach_squared(): pairs beyond it are skipped before
+// any term is asked (most listed pairs, since the list has a skin).
 void accumulate_pair_forces(std::span<const InteractionTerm* const> pair_terms,
                             std::span<const NeighbourPair> pairs, const PairInputs& in,
-                            bool want_virial, Contributions& out, bool skip_resistance = false);
+                            bool want_virial, Contributions& out, bool skip_resistance = false,
+                            std::span<const double> reach_squared = {});
 
 }  // namespace thicken

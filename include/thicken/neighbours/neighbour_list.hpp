@@ -59,6 +59,9 @@ class NeighbourList {
 
   // Sorted by (i, j).
   const std::vector<NeighbourPair>& pairs() const { return pairs_; }
+  // For each pair, (a_i + a_j + range(a_i, a_j))^2: beyond this squared centre distance no term
+  // acts on it, which a force loop can tell without a square root or a call of range.
+  const std::vector<double>& reach_squared() const { return reach_squared_; }
   std::size_t build_count() const { return builds_; }
   const NeighbourSettings& settings() const { return settings_; }
 
@@ -66,6 +69,7 @@ class NeighbourList {
   NeighbourSettings settings_;
   PairRange range_;
   std::vector<NeighbourPair> pairs_;
+  std::vector<double> reach_squared_;  // parallel to pairs_
   std::vector<Vec3> built_positions_;  // as given to build (unwrapped)
   double built_strain_ = 0.0;
   double largest_cutoff_ = 0.0;  // largest a_i + a_j + range + skin over radius pairs
