@@ -52,10 +52,10 @@ struct IntegratorSettings {
   // default 0.1), in (0, 1]: 0.3 saves 17 % of the right-hand sides at no loss of accuracy.
   double nonlinear_convergence = 0.3;
   // GMRES's tolerance as a fraction of Newton's (CVodeSetEpsLin; CVODE's own default 0.05), in
-  // (0, 1]. Newton's own convergence test and the error test still decide each step, so a loose
-  // Krylov solve costs iterations of Newton, not accuracy: 0.5 takes 1.2-1.5x less CPU than 0.05
-  // on the paper's scene at the same errors (docs/accuracy.md, docs/performance.md).
-  double linear_convergence = 0.5;
+  // (0, 1]. 0.5 takes 1.2-1.3x less CPU on the paper's xi = 0.2 scene at the same errors, but
+  // at low stress in one-species suspensions it makes contacts near F* chatter (5x the friction
+  // switches, 2.5x the CPU), already at 0.1: the default stays CVODE's (docs/performance.md).
+  double linear_convergence = 0.05;
 };
 
 }  // namespace thicken

@@ -217,7 +217,7 @@ TEST(SceneFile, NewtonAndKrylovConvergenceFactorsAreReadAndRangeChecked) {
   const thicken::RunSetup s = parse(base);
   EXPECT_DOUBLE_EQ(s.integrator.nonlinear_convergence, 0.2);
   EXPECT_DOUBLE_EQ(s.integrator.linear_convergence, 0.5);
-  EXPECT_DOUBLE_EQ(parse(minimal_scene).integrator.linear_convergence, 0.5);
+  EXPECT_DOUBLE_EQ(parse(minimal_scene).integrator.linear_convergence, 0.05);
   EXPECT_TRUE(refused(modified("linear_convergence = 0.5", "linear_convergence = 0", base),
                       "integrator.linear_convergence", "0"));
   EXPECT_TRUE(refused(modified("linear_convergence = 0.5", "linear_convergence = 1.5", base),
