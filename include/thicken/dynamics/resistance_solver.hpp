@@ -17,9 +17,10 @@ namespace thicken {
 
 enum class LinearSolverKind { ldlt, cholmod, cg };
 // CG's preconditioner: the 6x6 diagonal blocks of the current matrix, or an exact block LDL^T
-// of an earlier matrix (dynamics/block_ldlt.hpp), refactorised only when a solve needs more than
-// cg_refresh_iterations: R drifts slowly, so the factor of a matrix hundreds of right-hand sides
-// old still brings CG to 1e-8 in about five iterations (docs/performance.md, "Preconditioners").
+// of an earlier matrix (dynamics/block_ldlt.hpp), refactorised once its staleness has cost two
+// factorisations in extra CG iterations, or a main solve needed more than cg_refresh_iterations:
+// R drifts slowly, so the factor of a matrix hundreds of right-hand sides old still brings CG to
+// 1e-8 in about five iterations (docs/performance.md, "Preconditioners", and session 8).
 enum class CgPreconditioner { block_jacobi, lagged_ldlt };
 
 struct ForceBalanceSettings {
