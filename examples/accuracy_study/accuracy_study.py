@@ -51,7 +51,8 @@ def settings(quick):
     # the scene's defaults.
     out = [("reference bdf 1e-9",
             {"method": '"bdf"', "rtol": "1e-9", "linear_convergence": "0.05",
-             "force_balance.cg_tolerance": "1e-10"})]
+             "force_balance.cg_tolerance": "1e-10",
+             "force_balance.probe_solve": '"cg"'})]
     out += [(f"bdf {r:g}", {"method": '"bdf"', "rtol": f"{r:g}"}) for r in rtols]
     out += [(f"adams {r:g}", {"method": '"adams"', "rtol": f"{r:g}"}) for r in rtols[:4]]
     for policy in ("on_jumps", "every_event"):

@@ -163,6 +163,16 @@ class ConjugateGradient final : public ResistanceSolver {
     iterate(b, x, slot, settings_.cg_probe_tolerance, reference_norm);
   }
 
+  void solve_probe_change(const Eigen::VectorXd& b, Eigen::VectorXd& x, int slot,
+                          double reference_norm) override {
+    if (!(lagged_ && settings_.probe_solve == ProbeSolve::lagged_factor))
+      return solve_probe(b, x, slot, reference_norm);
+    const auto t0 = Clock::now();
+    precondition(b, x);
+    ++stats_.solves;
+    stats_.solve_seconds += seconds_since(t0);
+  }
+
  private:
   // CG from slot's last solution (or the preconditioned right-hand side) to the tolerance.
   void iterate(const Eigen::VectorXd& b, Eigen::VectorXd& x, int slot, double tolerance,
@@ -257,6 +267,10 @@ std::string_view linear_solver_name(LinearSolverKind kind) {
 
 std::string_view cg_preconditioner_name(CgPreconditioner kind) {
   return kind == CgPreconditioner::lagged_ldlt ? "lagged_ldlt" : "block_jacobi";
+}
+
+std::string_view probe_solve_name(ProbeSolve kind) {
+  return kind == ProbeSolve::lagged_factor ? "lagged_factor" : "cg";
 }
 
 std::unique_ptr<ResistanceSolver> make_resistance_solver(const ForceBalanceSettings& settings) {

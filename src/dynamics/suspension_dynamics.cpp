@@ -359,12 +359,12 @@ void SuspensionDynamics::solve_hydrodynamic_frozen() {
     force_change_ -= base_.forcing_contact;
     // Slot 2 is never a main solve's, so CG starts from M^-1 b; the accuracy asked is that of a
     // full probe, relative to the whole forcing.
-    solver_->solve_probe(force_change_, velocity_change_, 2, base_.forcing_norm);
+    solver_->solve_probe_change(force_change_, velocity_change_, 2, base_.forcing_norm);
     velocity_ = base_.velocity + velocity_change_;
     return;
   }
   force_change_ -= base_.forcing_contact;
-  solver_->solve_probe(force_change_, velocity_change_, 2, base_.forcing_norm);
+  solver_->solve_probe_change(force_change_, velocity_change_, 2, base_.forcing_norm);
   velocity_contact_ = base_.velocity_contact + velocity_change_;
   const double contact_xz = contact_virial_xz();
   const double s_c = (contact_xz - base_.forcing_strain.dot(velocity_contact_)) / box_.volume();

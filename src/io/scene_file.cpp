@@ -376,6 +376,11 @@ constexpr std::array<std::pair<std::string_view, CgPreconditioner>, 2> cg_precon
     {"lagged_ldlt", CgPreconditioner::lagged_ldlt},
 }};
 
+constexpr std::array<std::pair<std::string_view, ProbeSolve>, 2> probe_solve_names = {{
+    {"lagged_factor", ProbeSolve::lagged_factor},
+    {"cg", ProbeSolve::cg},
+}};
+
 constexpr std::array<std::pair<std::string_view, IntegrationMethod>, 4> method_names = {{
     {"bdf", IntegrationMethod::bdf},
     {"adams", IntegrationMethod::adams},
@@ -557,9 +562,10 @@ IntegratorSettings parse_integrator(const TableReader& top) {
 }
 
 ForceBalanceSettings parse_force_balance(const TableReader& top) {
-  const auto t = top.table(
-      "force_balance", {"solver", "cg_tolerance", "cg_probe_tolerance", "cg_max_iterations",
-                        "cg_preconditioner", "cg_refresh_iterations", "freeze_probe_resistance"});
+  const auto t =
+      top.table("force_balance", {"solver", "cg_tolerance", "cg_probe_tolerance",
+                                  "cg_max_iterations", "cg_preconditioner", "cg_refresh_iterations",
+                                  "freeze_probe_resistance", "probe_solve"});
   ForceBalanceSettings s;
   s.cg_tolerance = s.cg_probe_tolerance = 0.0;  // not given: parse_scene derives them from rtol
   if (!t) return s;
@@ -573,6 +579,7 @@ ForceBalanceSettings parse_force_balance(const TableReader& top) {
       t->get<int>("cg_refresh_iterations", integer(at_least(1)), s.cg_refresh_iterations);
   s.freeze_probe_resistance =
       t->get<bool>("freeze_probe_resistance", boolean(), s.freeze_probe_resistance);
+  s.probe_solve = get_choice(*t, "probe_solve", probe_solve_names, s.probe_solve);
   return s;
 }
 
@@ -742,7 +749,8 @@ nlohmann::json to_json(const RunSetup& setup) {
         {"cg_preconditioner",
          std::string(cg_preconditioner_name(setup.force_balance.cg_preconditioner))},
         {"cg_refresh_iterations", setup.force_balance.cg_refresh_iterations},
-        {"freeze_probe_resistance", setup.force_balance.freeze_probe_resistance}}},
+        {"freeze_probe_resistance", setup.force_balance.freeze_probe_resistance},
+        {"probe_solve", std::string(probe_solve_name(setup.force_balance.probe_solve))}}},
       {"run",
        {{"strain", setup.strain},
         {"output_interval", setup.output.interval},

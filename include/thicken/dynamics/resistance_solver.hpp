@@ -22,6 +22,13 @@ enum class LinearSolverKind { ldlt, cholmod, cg };
 // R drifts slowly, so the factor of a matrix hundreds of right-hand sides old still brings CG to
 // 1e-8 in about five iterations (docs/performance.md, "Preconditioners", and session 8).
 enum class CgPreconditioner { block_jacobi, lagged_ldlt };
+// How a frozen probe (freeze_probe_resistance) solves for the change of its forcing:
+//   lagged_factor  one application of CG's lagged LDL^T (with cg_preconditioner = lagged_ldlt;
+//                  otherwise as cg): J v with the factor's older R in place of R, an error of
+//                  the size of the factor's staleness (a few CG iterations' worth), far below the
+//                  frozen probe's own; a third of cg's cost (docs/performance.md, session 9)
+//   cg             CG to cg_probe_tolerance from the factor's answer
+enum class ProbeSolve { cg, lagged_factor };
 
 struct ForceBalanceSettings {
   LinearSolverKind solver = LinearSolverKind::cg;  // fastest measured (docs/performance.md)
@@ -42,6 +49,7 @@ struct ForceBalanceSettings {
   // solve from a near-exact start instead of two plus the lubrication pass (docs/performance.md).
   // false: probes evaluate the full right-hand side.
   bool freeze_probe_resistance = true;
+  ProbeSolve probe_solve = ProbeSolve::lagged_factor;
 };
 
 struct ResistanceSolverStatistics {
@@ -78,6 +86,12 @@ class ResistanceSolver {
     (void)reference_norm;
     solve(b, x, slot);
   }
+  // A frozen probe's solve for the change b of its forcing (ProbeSolve): as solve_probe, or one
+  // application of the lagged factor. Only for changes: the factor's error is relative to b.
+  virtual void solve_probe_change(const Eigen::VectorXd& b, Eigen::VectorXd& x, int slot,
+                                  double reference_norm) {
+    solve_probe(b, x, slot, reference_norm);
+  }
   const ResistanceSolverStatistics& statistics() const { return stats_; }
 
  protected:
@@ -87,5 +101,6 @@ class ResistanceSolver {
 std::unique_ptr<ResistanceSolver> make_resistance_solver(const ForceBalanceSettings& settings);
 std::string_view linear_solver_name(LinearSolverKind kind);
 std::string_view cg_preconditioner_name(CgPreconditioner kind);
+std::string_view probe_solve_name(ProbeSolve kind);
 
 }  // namespace thicken

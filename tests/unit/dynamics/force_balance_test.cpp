@@ -94,6 +94,45 @@ TEST(ForceBalance, ProbeSolvesMeetTheirLooserToleranceAndLeaveTheMainSolvesAlone
   EXPECT_EQ(x, y);
 }
 
+// A frozen probe's change of forcing (ProbeSolve): with lagged_factor, one application of the
+// lagged LDL^T, so the answer is that of the factor's own (older) matrix and costs no CG
+// iteration; with cg, CG to cg_probe_tolerance on the current matrix.
+TEST(ForceBalance, ProbeChangesAreOneApplicationOfTheLaggedFactor) {
+  const Configuration c = dense_configuration(150, 0.5, 5);
+  Configuration moved = c;
+  for (auto& r : moved.particles.position) r += 2e-3 * Vec3::Random();
+  const ResistanceMatrix older = assemble(c, 0.2), current = assemble(moved, 0.2);
+  const Eigen::MatrixXd d_older = dense(older), d_current = dense(current);
+  ASSERT_GT((d_current - d_older).norm(), 1e-6 * d_older.norm());
+  const Eigen::VectorXd b = Eigen::VectorXd::Random(d_older.rows());
+  const Eigen::VectorXd change = 1e-3 * Eigen::VectorXd::Random(d_older.rows());
+  for (ProbeSolve kind : {ProbeSolve::lagged_factor, ProbeSolve::cg}) {
+    ForceBalanceSettings s;
+    s.cg_tolerance = s.cg_probe_tolerance = 1e-10;
+    s.probe_solve = kind;
+    auto solver = make_resistance_solver(s);
+    Eigen::VectorXd x, probe;
+    solver->factorize(older);  // the factor
+    solver->solve(b, x);
+    solver->factorize(current);  // kept: it is fresh, so CG on current uses older's factor
+    solver->solve(b, x);
+    EXPECT_LE((d_current * x - b).norm(), 1e-10 * b.norm());
+    const long before = solver->statistics().cg_iterations;
+    solver->solve_probe_change(change, probe, 2, b.norm());
+    const long iterations = solver->statistics().cg_iterations - before;
+    if (kind == ProbeSolve::lagged_factor) {
+      EXPECT_EQ(iterations, 0);
+      const Eigen::VectorXd exact_older = d_older.llt().solve(change);
+      EXPECT_LT((probe - exact_older).norm(), 1e-10 * exact_older.norm());
+      EXPECT_GT((d_current * probe - change).norm(), 1e-6 * change.norm())
+          << "the probe was solved with the current matrix";
+    } else {
+      EXPECT_GT(iterations, 0);
+      EXPECT_LE((d_current * probe - change).norm(), 1e-10 * b.norm());
+    }
+  }
+}
+
 Scene lubricated_scene(const Control& control) {
   Scene scene;
   scene.control = control;
@@ -228,6 +267,44 @@ TEST(ForceBalance, FrozenProbesGiveCvodeTheSameSolutionAtTheSameCost) {
       << "full " << distance(full) << ", frozen " << distance(frozen);
   EXPECT_LT(static_cast<double>(rhs_frozen), 1.3 * static_cast<double>(rhs_full));
   EXPECT_GT(static_cast<double>(rhs_frozen), 0.7 * static_cast<double>(rhs_full));
+}
+
+// The same with the probes' changes solved by the lagged factor alone: CVODE reaches the same
+// solution at about the same count of right-hand sides, with fewer CG iterations.
+TEST(ForceBalance, LaggedFactorProbesGiveCvodeTheSameSolutionWithFewerCgIterations) {
+  Configuration c = dense_configuration(120, 0.5, 13);
+  for (auto& r : c.particles.radius) r *= 1.0002;
+  struct Run {
+    std::vector<double> y;
+    long rhs = 0, cg_iterations = 0;
+  };
+  auto integrate = [&](ProbeSolve probes, double rtol) {
+    ForceBalanceSettings fb;
+    fb.probe_solve = probes;
+    fb.cg_tolerance = fb.cg_probe_tolerance = 0.01 * rtol;  // the scene files' default
+    SuspensionDynamics system(c, lubricated_scene(StressControl{1.0}), NeighbourSettings{0.5}, fb);
+    IntegratorSettings settings;
+    settings.rtol = rtol;
+    CvodeIntegrator integrator(system, settings, 0.0, system.initial_state());
+    integrator.advance_to(2.0);
+    const auto y = integrator.state();
+    return Run{std::vector<double>(y.begin(), y.end()), integrator.statistics().rhs_evals,
+               system.solver_statistics()->cg_iterations};
+  };
+  const Run reference = integrate(ProbeSolve::cg, 1e-9);
+  const Run cg = integrate(ProbeSolve::cg, 1e-5);
+  const Run factor = integrate(ProbeSolve::lagged_factor, 1e-5);
+  auto distance = [&](const Run& r) {
+    double worst = 0.0;
+    for (std::size_t k = 0; k < r.y.size(); ++k)
+      worst = std::max(worst, std::abs(r.y[k] - reference.y[k]));
+    return worst;
+  };
+  EXPECT_LT(distance(factor), 3.0 * distance(cg) + 1e-7)
+      << "cg " << distance(cg) << ", lagged_factor " << distance(factor);
+  EXPECT_LT(static_cast<double>(factor.rhs), 1.3 * static_cast<double>(cg.rhs));
+  EXPECT_GT(static_cast<double>(factor.rhs), 0.7 * static_cast<double>(cg.rhs));
+  EXPECT_LT(factor.cg_iterations, cg.cg_iterations);
 }
 
 TEST(ForceBalance, StressControlWithDragOnly) {

@@ -509,6 +509,18 @@ TEST(SceneFile, CgTolerancesDefaultToAHundredthOfRtol) {
   EXPECT_DOUBLE_EQ(both.force_balance.cg_probe_tolerance, 1e-3);
 }
 
+// Frozen probes solve their changes with the lagged factor unless told to use CG.
+TEST(SceneFile, ProbeSolveDefaultsToTheLaggedFactor) {
+  EXPECT_EQ(parse_scene(kStressScene, "test.toml").force_balance.probe_solve,
+            ProbeSolve::lagged_factor);
+  const RunSetup cg =
+      parse_scene(with("cg_tolerance = 1e-10", "probe_solve = \"cg\""), "test.toml");
+  EXPECT_EQ(cg.force_balance.probe_solve, ProbeSolve::cg);
+  EXPECT_EQ(to_json(cg)["force_balance"]["probe_solve"], "cg");
+  EXPECT_TRUE(refused(with("cg_tolerance = 1e-10", "probe_solve = \"exact\""),
+                      "force_balance.probe_solve", "\"exact\""));
+}
+
 TEST(SceneFile, FrictionWithMuZeroIsNoTermAndNeedsTheContactSpring) {
   const RunSetup none = parse_scene(with("mu = 0.5", "mu = 0"), "test.toml");
   for (const auto& t : none.scene.terms) EXPECT_FALSE(std::holds_alternative<FrictionParams>(t));
