@@ -35,14 +35,4 @@ Vec3 LeesEdwardsBox::wrap(const Vec3& r, double strain) const {
   return w;
 }
 
-Vec3 LeesEdwardsBox::separation(const Vec3& ri, const Vec3& rj, double strain) const {
-  Vec3 d = rj - ri;
-  const double images = std::round(d.z() / edge_);
-  d.z() -= images * edge_;
-  d.x() -= images * shift(strain);
-  d.x() -= edge_ * std::round(d.x() / edge_);
-  d.y() -= edge_ * std::round(d.y() / edge_);
-  return d;
-}
-
 }  // namespace thicken

@@ -22,9 +22,10 @@ void accumulate_pair_forces(std::span<const InteractionTerm* const> pair_terms,
                             std::span<const double> reach_squared) {
   const bool screened = reach_squared.size() == pairs.size();
   PairGeometry g;
+  const LeesEdwardsBox::Images images = in.box->images(in.strain);
   for (std::size_t n = 0; n < pairs.size(); ++n) {
     const NeighbourPair& p = pairs[n];
-    g.separation = in.box->separation(in.position[p.i], in.position[p.j], in.strain);
+    g.separation = images.separation(in.position[p.i], in.position[p.j]);
     const double distance2 = g.separation.squaredNorm();
     if (screened && !(distance2 < reach_squared[n])) continue;
     g.i = p.i;

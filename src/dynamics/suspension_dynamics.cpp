@@ -597,9 +597,9 @@ Observation SuspensionDynamics::observe(double t, std::span<const double> y, boo
 std::vector<ContactRecord> SuspensionDynamics::contact_records(std::span<const double> y) const {
   std::vector<ContactRecord> out;
   const auto r = positions(y);
-  const double gamma = strain(y);
+  const LeesEdwardsBox::Images images = box_.images(strain(y));
   for (const NeighbourPair& p : neighbours_.pairs()) {
-    const Vec3 d = box_.separation(r[p.i], r[p.j], gamma);
+    const Vec3 d = images.separation(r[p.i], r[p.j]);
     const double gap = d.norm() - particles_.radius[p.i] - particles_.radius[p.j];
     if (!(gap < 0.0)) continue;
     ContactRecord c;

@@ -106,6 +106,48 @@ TEST_P(LeesEdwardsBoxAtStrain, SeparationIsTheSameForEveryImage) {
 INSTANTIATE_TEST_SUITE_P(Strains, LeesEdwardsBoxAtStrain,
                          ::testing::Values(0.0, 0.3, 1.0, 7.5, 2.718281828));
 
+// The minimum image's inline rounding: std::round's halves away from zero, on integers, halves
+// and everything between.
+TEST(LeesEdwardsBox, NearestIntegerRoundsLikeStdRound) {
+  for (double x : {0.0, -0.0, 0.5, -0.5, 1.5, -1.5, 2.5, -2.5, 0.49, -0.51, 3.0, -7.0, 1e12 + 0.5})
+    EXPECT_EQ(nearest_integer(x), std::round(x)) << x;
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(-1e6, 1e6);
+  for (int trial = 0; trial < 10000; ++trial) {
+    const double x = u(rng);
+    EXPECT_EQ(nearest_integer(x), std::round(x)) << x;
+  }
+}
+
+// The loop form (one Images per strain) finds the shortest of all Lees-Edwards images of a near
+// pair, as a search over the images finds it.
+TEST(LeesEdwardsBox, ImagesGiveTheShortestSeparation) {
+  const LeesEdwardsBox box(kEdge);
+  std::mt19937_64 rng(9);
+  std::uniform_real_distribution<double> u(0.0, kEdge);
+  std::uniform_int_distribution<int> image(-2, 2);
+  for (double strain : {0.0, 0.37, 5.2}) {
+    const LeesEdwardsBox::Images images = box.images(strain);
+    const double s = box.shift(strain);
+    for (int trial = 0; trial < 100; ++trial) {
+      // Closer than a quarter edge in each direction (the neighbour list's pairs), then moved to
+      // some other image.
+      const Vec3 ri(u(rng), u(rng), u(rng));
+      const Vec3 near(u(rng) / 4 - kEdge / 8, u(rng) / 4 - kEdge / 8, u(rng) / 4 - kEdge / 8);
+      const int k = image(rng), m = image(rng), n = image(rng);
+      const Vec3 rj = ri + near + Vec3(k * s + m * kEdge, n * kEdge, k * kEdge);
+      Vec3 shortest = rj - ri;
+      for (int a = -3; a <= 3; ++a)
+        for (int b = -3; b <= 3; ++b)
+          for (int c = -3; c <= 3; ++c) {
+            const Vec3 d = rj - ri + Vec3(a * s + b * kEdge, c * kEdge, a * kEdge);
+            if (d.norm() < shortest.norm()) shortest = d;
+          }
+      expect_near(images.separation(ri, rj), shortest, 1e-9);
+    }
+  }
+}
+
 TEST(LeesEdwardsBox, ShiftOfNegativeStrainWrapsIntoTheBox) {
   const LeesEdwardsBox box(kEdge);
   EXPECT_NEAR(box.shift(-0.3), 0.7 * kEdge, kTol);
