@@ -192,25 +192,31 @@ class ConjugateGradient final : public ResistanceSolver {
     }
     multiply(x, q_);
     r_ = b - q_;
-    precondition(r_, z_);
-    p_ = z_;
-    double rz = r_.dot(z_);
     int it = 0;
     const double target = tolerance * std::max(b_norm, reference_norm);
-    while (r_.norm() > target) {
-      if (++it > settings_.cg_max_iterations)
-        throw Error(std::string("cg: no convergence to force_balance.") +
-                    (tolerance == settings_.cg_tolerance ? "cg_tolerance" : "cg_probe_tolerance") +
-                    " = " + number_text(tolerance) + " in " +
-                    std::to_string(settings_.cg_max_iterations) + " iterations");
-      multiply(p_, q_);
-      const double alpha = rz / p_.dot(q_);
-      x.noalias() += alpha * p_;
-      r_.noalias() -= alpha * q_;
+    // The residual is tested before each preconditioning: the last one would be of no use, and
+    // with the lagged factor it is the cost of an iteration.
+    if (r_.norm() > target) {
       precondition(r_, z_);
-      const double rz_new = r_.dot(z_);
-      p_ = z_ + (rz_new / rz) * p_;
-      rz = rz_new;
+      p_ = z_;
+      double rz = r_.dot(z_);
+      while (true) {
+        if (++it > settings_.cg_max_iterations)
+          throw Error(
+              std::string("cg: no convergence to force_balance.") +
+              (tolerance == settings_.cg_tolerance ? "cg_tolerance" : "cg_probe_tolerance") +
+              " = " + number_text(tolerance) + " in " +
+              std::to_string(settings_.cg_max_iterations) + " iterations");
+        multiply(p_, q_);
+        const double alpha = rz / p_.dot(q_);
+        x.noalias() += alpha * p_;
+        r_.noalias() -= alpha * q_;
+        if (!(r_.norm() > target)) break;
+        precondition(r_, z_);
+        const double rz_new = r_.dot(z_);
+        p_ = z_ + (rz_new / rz) * p_;
+        rz = rz_new;
+      }
     }
     stats_.cg_iterations += it;
     if (tolerance == settings_.cg_tolerance) last_main_iterations_ = it;
