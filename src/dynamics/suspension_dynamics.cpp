@@ -230,6 +230,24 @@ double SuspensionDynamics::largest_step(std::span<const double>, std::span<const
   return fastest > 0.0 ? displacement / fastest : std::numeric_limits<double>::infinity();
 }
 
+const std::vector<double>& SuspensionDynamics::force_reach_squared() {
+  if (force_reach_build_ == neighbours_.build_count()) return force_reach_squared_;
+  const auto& pairs = neighbours_.pairs();
+  force_reach_squared_.resize(pairs.size());
+  for (std::size_t n = 0; n < pairs.size(); ++n) {
+    const double ai = particles_.radius[pairs[n].i], aj = particles_.radius[pairs[n].j];
+    double reach_squared = -1.0;  // no force term: no pair passes
+    for (const InteractionTerm* term : pair_terms_) {
+      if (term->has_pair_resistance()) continue;
+      const double reach = ai + aj + term->range(ai, aj);
+      reach_squared = std::max(reach_squared, reach * reach);
+    }
+    force_reach_squared_[n] = reach_squared;
+  }
+  force_reach_build_ = neighbours_.build_count();
+  return force_reach_squared_;
+}
+
 void SuspensionDynamics::evaluate(std::span<const double> y, bool want_stress) {
   const auto r = positions(y);
   const double gamma = strain(y);
@@ -243,7 +261,7 @@ void SuspensionDynamics::evaluate(std::span<const double> y, bool want_stress) {
     const PairInputs in{r, particles_.radius, particles_.species, &box_, gamma};
     accumulate_pair_forces(pair_terms_, neighbours_.pairs(), in,
                            want_stress || is_stress_controlled(), contributions_, frozen_,
-                           neighbours_.reach_squared());
+                           frozen_ ? force_reach_squared() : neighbours_.reach_squared());
   }
   // A trial state beyond the slots' skin: CVODE retries with a smaller step.
   if (friction_ && slot_list_.needs_rebuild(r, gamma))

@@ -158,6 +158,12 @@ class SuspensionDynamics final : public OdeSystem {
   Control control_;
   std::vector<std::unique_ptr<InteractionTerm>> terms_;
   std::vector<const InteractionTerm*> pair_terms_;
+  // A frozen probe needs the forces of the terms without a pair resistance only (the contact
+  // springs): their reach squared per listed pair, for the pair loop's screen, made again after
+  // each neighbour build.
+  const std::vector<double>& force_reach_squared();
+  std::vector<double> force_reach_squared_;
+  std::size_t force_reach_build_ = 0;  // the build it belongs to (builds count from 1)
   bool has_resistance_ = false;
   NeighbourList neighbours_;
   std::vector<double> drag_translational_, drag_rotational_;
