@@ -158,6 +158,11 @@ class ConjugateGradient final : public ResistanceSolver {
     last_[slot] = x;
   }
 
+  void solve_to(const Eigen::VectorXd& b, Eigen::VectorXd& x, int slot, double tolerance) override {
+    iterate(b, x, slot, tolerance);
+    last_[slot] = x;
+  }
+
   void solve_probe(const Eigen::VectorXd& b, Eigen::VectorXd& x, int slot,
                    double reference_norm) override {
     iterate(b, x, slot, settings_.cg_probe_tolerance, reference_norm);

@@ -87,6 +87,7 @@ SuspensionDynamics::SuspensionDynamics(const Configuration& initial, const Contr
                        "present: the force balance (M3) needs a resistance on every particle");
   if (has_resistance_) solver_ = make_resistance_solver(force_balance);
   freeze_probe_resistance_ = force_balance.freeze_probe_resistance;
+  cg_tolerance_ = force_balance.cg_tolerance;
   shear_rate_ = control_values(control_).shear_rate;
   velocity_.setZero(6 * static_cast<Eigen::Index>(particles_.size()));
   neighbours_.build(particles_.position, particles_.radius, box_, strain0_);
@@ -341,8 +342,6 @@ void SuspensionDynamics::solve_hydrodynamic() {
     return;
   }
   // Stress control (M8): U = gamma_dot (U_inf + dU_E) + dU_C, sigma_xz = gamma_dot S_H + S_C.
-  solve(forcing_strain_, velocity_strain_, 0);
-  solve(forcing_contact_, velocity_contact_, 1);
   const double volume = box_.volume();
   const double contact_xz = contact_virial_xz();
   // Stresslets by reciprocity (R_SU = R_FE^T): E_hat : (-R_SU dU) = -(R_FE : E_hat) . dU, so
@@ -350,12 +349,45 @@ void SuspensionDynamics::solve_hydrodynamic() {
   double strain_stresslet_xz = 0.0;
   for (const auto& h : contributions_.hydrodynamics)
     strain_stresslet_xz += h.unit_strain_stresslet_xz;
-  const double s_h =
-      units::eta0 + (strain_stresslet_xz - forcing_strain_.dot(velocity_strain_)) / volume;
-  const double s_c = (contact_xz - forcing_strain_.dot(velocity_contact_)) / volume;
-  shear_rate_ = (control_values(control_).stress - s_c) / s_h;
-  velocity_ = shear_rate_ * velocity_strain_ + velocity_contact_;
-  if (!probing_) {
+  const double stress = control_values(control_).stress;
+  if (probing_) {  // a full probe: both parts to the probes' tolerance
+    solve(forcing_strain_, velocity_strain_, 0);
+    solve(forcing_contact_, velocity_contact_, 1);
+    const double s_h =
+        units::eta0 + (strain_stresslet_xz - forcing_strain_.dot(velocity_strain_)) / volume;
+    const double s_c = (contact_xz - forcing_strain_.dot(velocity_contact_)) / volume;
+    shear_rate_ = (stress - s_c) / s_h;
+    velocity_ = shear_rate_ * velocity_strain_ + velocity_contact_;
+    return;
+  }
+  // One solve to cg_tolerance, W = R^-1 (g F_E + F_C) at the last shear rate g, and dU_E to
+  // kLooseStrainSolve times it: U = W + (gamma_dot - g) dU_E carries dU_E's error times
+  // (gamma_dot - g), small beside gamma_dot; where it is not (a start, a jump of the rate), dU_E
+  // is solved again to cg_tolerance. The scalars F_E . dU_E are CG's energy products, accurate
+  // to the square of its residual.
+  const double g = rate_guess_;
+  const double tolerance = cg_tolerance_;
+  const double loose = std::min(0.1, kLooseStrainSolve * tolerance);
+  solver_->solve_to(forcing_strain_, velocity_strain_, 0, loose);
+  combined_forcing_ = forcing_contact_;
+  combined_forcing_.noalias() += g * forcing_strain_;
+  solver_->solve(combined_forcing_, combined_velocity_, 1);
+  const double fw = forcing_strain_.dot(combined_velocity_);
+  double s_h = 0.0;
+  for (bool tight = false;; tight = true) {
+    const double fu = forcing_strain_.dot(velocity_strain_);
+    s_h = units::eta0 + (strain_stresslet_xz - fu) / volume;
+    const double s_c = (contact_xz - (fw - g * fu)) / volume;
+    shear_rate_ = (stress - s_c) / s_h;
+    if (tight || std::abs(shear_rate_ - g) * loose <= tolerance * std::abs(shear_rate_)) break;
+    solver_->solve(forcing_strain_, velocity_strain_, 0);
+  }
+  velocity_contact_ = combined_velocity_;
+  velocity_contact_.noalias() -= g * velocity_strain_;
+  velocity_ = combined_velocity_;
+  velocity_.noalias() += (shear_rate_ - g) * velocity_strain_;
+  rate_guess_ = shear_rate_;
+  {
     base_.forcing_contact = forcing_contact_;
     base_.velocity_contact = velocity_contact_;
     base_.velocity_strain = velocity_strain_;
@@ -688,6 +720,7 @@ std::vector<double> SuspensionDynamics::restore(const DynamicsSnapshot& snapshot
   neighbour_builds_before_ =
       snapshot.neighbour_builds + 1 - static_cast<long>(neighbours_.build_count());
   if (solver_) solver_->forget_history();
+  rate_guess_ = 0.0;  // the next evaluation solves both parts to cg_tolerance
   base_.valid = false;
   events_ = snapshot.events;
   time_ = snapshot.time_split;

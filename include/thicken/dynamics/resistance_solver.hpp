@@ -73,6 +73,12 @@ class ResistanceSolver {
   // x = R^-1 b. slot names an independent right-hand side (0, 1, ...) whose last solution warm
   // starts an iterative solver.
   virtual void solve(const Eigen::VectorXd& b, Eigen::VectorXd& x, int slot = 0) = 0;
+  // The same to a relative residual of at most tolerance instead of cg_tolerance (iterative
+  // solvers; the direct ones solve exactly).
+  virtual void solve_to(const Eigen::VectorXd& b, Eigen::VectorXd& x, int slot, double tolerance) {
+    (void)tolerance;
+    solve(b, x, slot);
+  }
   // Drops what earlier solves left behind (an iterative solver's warm starts), so that the next
   // solves depend only on their own matrix and right-hand side: a run restored from a checkpoint
   // then repeats the original to round-off.

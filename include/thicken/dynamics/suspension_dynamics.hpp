@@ -203,7 +203,13 @@ class SuspensionDynamics final : public OdeSystem {
   ResistanceMatrix resistance_;
   Eigen::VectorXd forcing_contact_, forcing_strain_;    // F_C and R_FE : E_hat (6N)
   Eigen::VectorXd velocity_contact_, velocity_strain_;  // their solutions (non-affine, 6N)
-  Eigen::VectorXd velocity_;                            // total non-affine velocity (6N)
+  // Stress control's accurate solve, for g F_E + F_C at the last shear rate g, and its solution.
+  Eigen::VectorXd combined_forcing_, combined_velocity_;
+  // dU_E is solved to this times cg_tolerance (at most 0.1) when the rate changes little.
+  static constexpr double kLooseStrainSolve = 100.0;
+  double cg_tolerance_ = 1e-8;
+  double rate_guess_ = 0.0;   // g: the last main evaluation's shear rate (0: none)
+  Eigen::VectorXd velocity_;  // total non-affine velocity (6N)
   double shear_rate_ = 0.0;
 };
 

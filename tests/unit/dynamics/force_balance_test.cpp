@@ -162,10 +162,11 @@ TEST(ForceBalance, StressControlHitsTheTargetAndRateControlAtThatRateAgrees) {
     for (std::size_t k = 0; k < o.stress_parts.size(); ++k)
       EXPECT_NEAR(r.stress_parts[k].stress(0, 2), o.stress_parts[k].stress(0, 2), 1e-8 * target)
           << o.stress_parts[k].name;
-    // The strain advances at the chosen rate.
+    // The strain advances at the chosen rate, to ten times the solves' tolerance of 1e-8: the
+    // two evaluations start from different warm starts and rate guesses.
     std::vector<double> ydot(stress.dimension());
     stress.rhs(t, y, ydot);
-    EXPECT_DOUBLE_EQ(ydot[stress.strain_index()], o.shear_rate);
+    EXPECT_NEAR(ydot[stress.strain_index()], o.shear_rate, 1e-7 * o.shear_rate);
   }
 }
 
