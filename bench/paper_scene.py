@@ -125,6 +125,10 @@ def main():
     for n in a.n:
         for xi in a.xi:
             start = a.start or (None if a.warmup_all else stored_configuration(n, xi))
+            shown_n = n
+            if a.start:  # its particles fix N: the count on its first line
+                with open(a.start) as f:
+                    shown_n = int(f.readline())
             if start is None and a.warmup > 0:
                 start = warmed_configuration(a.thicken, n, xi, a.warmup, a.keep)
             for stress in a.stress:
@@ -144,7 +148,7 @@ def main():
                     parts = " ".join(f"{k[:6]} {100 * split[k] / last['wall_seconds']:.0f}"
                                      for k in SPLIT if k in split)
                     f = last.get("f", {}).get("mean")
-                    print(f"{n:<5d} {xi:<5g} {stress:<6g} {name:7s} "
+                    print(f"{shown_n:<5d} {xi:<5g} {stress:<6g} {name:7s} "
                           f"{statistics.median(cpus) / strain:12.1f}  {wall / strain:13.1f}  "
                           f"{last['solver']['rhs_evals'] / strain:10.0f}  "
                           f"{last['solver']['steps'] / strain:12.0f}  "
