@@ -387,14 +387,13 @@ void SuspensionDynamics::solve_hydrodynamic() {
   velocity_ = combined_velocity_;
   velocity_.noalias() += (shear_rate_ - g) * velocity_strain_;
   rate_guess_ = shear_rate_;
-  {
-    base_.forcing_contact = forcing_contact_;
-    base_.velocity_contact = velocity_contact_;
-    base_.velocity_strain = velocity_strain_;
-    base_.forcing_strain = forcing_strain_;
-    base_.strain_coefficient = s_h;
-    base_.forcing_norm = forcing_contact_.norm();
-  }
+  // The probes' base (velocity_contact_ carries g times dU_E's error, which cancels in U).
+  base_.forcing_contact = forcing_contact_;
+  base_.velocity_contact = velocity_contact_;
+  base_.velocity_strain = velocity_strain_;
+  base_.forcing_strain = forcing_strain_;
+  base_.strain_coefficient = s_h;
+  base_.forcing_norm = forcing_contact_.norm();
 }
 
 void SuspensionDynamics::solve_hydrodynamic_frozen() {
