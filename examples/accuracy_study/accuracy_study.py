@@ -48,9 +48,9 @@ def settings(quick):
     rtols = [1e-2, 1e-3, 1e-4, 1e-5, 1e-6] if quick else [1e-2, 1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8]
     disps = [1e-2, 1e-3, 1e-4] if quick else [1e-2, 1e-3, 1e-4, 1e-5]
     # The reference pins CVODE's own tight Krylov tolerance and a tight force balance, whatever
-    # the scene's defaults.
+    # the scene's defaults, and restarts at (so locates) every friction switch that makes a kink.
     out = [("reference bdf 1e-9",
-            {"method": '"bdf"', "rtol": "1e-9", "linear_convergence": "0.05",
+            {"method": '"bdf"', "rtol": "1e-9", "restart": '"on_jumps"', "linear_convergence": "0.05",
              "force_balance.cg_tolerance": "1e-10",
              "force_balance.probe_solve": '"cg"'})]
     out += [(f"bdf {r:g}", {"method": '"bdf"', "rtol": f"{r:g}"}) for r in rtols]

@@ -112,6 +112,8 @@ SuspensionDynamics::SuspensionDynamics(const Configuration& initial, const Contr
 void SuspensionDynamics::build_slots(std::span<const Vec3> r, double strain) {
   slot_list_.build(r, particles_.radius, box_, strain);
   slots_ = slot_list_.pairs();
+  // A new layout restarts the integrator: springs are written relative to a zero anchor.
+  spring_anchor_.assign(slots_.size(), Vec3::Zero());
   slot_layout_gap_.resize(slots_.size());
   for (std::size_t k = 0; k < slots_.size(); ++k)
     slot_layout_gap_[k] = slot_geometry(r, strain, k).distance -
@@ -127,6 +129,7 @@ std::vector<double> SuspensionDynamics::new_layout(std::span<const double> y) {
   const ScopedTimer timer(time_.relayout);
   const std::vector<NeighbourPair> old_slots = slots_;
   const std::vector<FrictionState> old_state = slot_state_;
+  const std::vector<Vec3> old_anchor = spring_anchor_;
   const std::size_t old_offset = spring_offset();
   build_slots(positions(y), strain(y));
   std::vector<double> out(dimension(), 0.0);
@@ -137,8 +140,11 @@ std::vector<double> SuspensionDynamics::new_layout(std::span<const double> y) {
     if (it == old_slots.end() || *it != slots_[k]) continue;
     const auto old = static_cast<std::size_t>(it - old_slots.begin());
     slot_state_[k] = old_state[old];
-    for (int c = 0; c < 3; ++c)
-      out[spring_offset() + 3 * k + c] = y[old_offset + 3 * old + static_cast<std::size_t>(c)];
+    if (slot_state_[k] == FrictionState::frictionless) continue;  // its coordinates start at 0
+    const Vec3 xi =
+        Vec3(y[old_offset + 3 * old], y[old_offset + 3 * old + 1], y[old_offset + 3 * old + 2]) -
+        old_anchor[old];
+    for (int c = 0; c < 3; ++c) out[spring_offset() + 3 * k + c] = xi[c];
   }
   // A live spring whose pair left the layout would be lost: the half-skin rule prevents it.
   for (std::size_t old = 0; old < old_slots.size(); ++old)
@@ -554,8 +560,8 @@ void SuspensionDynamics::root_directions(std::span<int> direction) const {
 void SuspensionDynamics::root_jumps(std::span<EventJump> jump) const {
   for (std::size_t k = 0; k < slots_.size(); ++k) {
     const FrictionState s = slot_state_[k];
-    // On: the spring's rate jumps; off: the spring is zeroed (see on_roots).
-    jump[2 * k] = s == FrictionState::frictionless ? EventJump::rate : EventJump::state;
+    // On: the spring's rate jumps; off: F_t drops to zero, the spring's coordinates stay.
+    jump[2 * k] = EventJump::rate;
     // Slip drops the outward rate; re-sticking is smooth.
     jump[2 * k + 1] = s == FrictionState::sticking ? EventJump::rate : EventJump::none;
   }
@@ -571,17 +577,19 @@ EventJump SuspensionDynamics::on_roots(double, std::span<double> y, std::span<co
     FrictionState& s = slot_state_[k];
     if (which[2 * k] != 0) {
       if (s == FrictionState::frictionless) {
-        // Friction on: the spring starts at zero, sticking, so F_t is continuous; its rate is
-        // not. (Under the mu (F_n - F*) bound the limit is zero here too; the slip function's
-        // offset makes the first slip a clean upward crossing.)
+        // Friction on: the spring starts at zero (anchored where its coordinates are), sticking,
+        // so F_t is continuous; its rate is not. (Under the mu (F_n - F*) bound the limit is zero
+        // here too; the slip function's offset makes the first slip a clean upward crossing.)
         s = FrictionState::sticking;
+        spring_anchor_[k] = spring_coordinates(y, k);
         ++events_.friction_on;
         worst(EventJump::rate);
       } else {
-        s = FrictionState::frictionless;  // the spring is zeroed: F_t drops to zero
-        for (int c = 0; c < 3; ++c) y[spring_offset() + 3 * k + static_cast<std::size_t>(c)] = 0.0;
+        // Friction off: F_t drops to zero (a jump of the rates); the coordinates stay frozen
+        // until the next friction on anchors them again.
+        s = FrictionState::frictionless;
         ++events_.friction_off;
-        worst(EventJump::state);
+        worst(EventJump::rate);
       }
       continue;  // a contact switched on or off needs no Coulomb switch at the same instant
     }

@@ -95,8 +95,18 @@ TEST(CriticalLoad, FrictionSwitchesOnWhenTheLoadCrossesFStarAtThePredictedTime) 
   EXPECT_GT(step_end.time - step_end.crossing, 100.0 * step_end.tolerance);
 }
 
-TEST(CriticalLoad, FrictionSwitchesOffWhenTheLoadFallsBelowFStarAndTheSpringIsZeroed) {
-  // Start at F_n = 2 F* (frictional from the start) and relax towards F0 = 0.5 F*.
+// Start at F_n = 2 F* (frictional from the start, with a stretched spring) and relax towards
+// F0 = 0.5 F*: F_n falls through F* (1 - hysteresis) at a known time.
+struct SwitchOff {
+  SwitchOn timing;
+  long restarts = 0;
+  Vec3 tangential_force_before = Vec3::Zero();  // of the contact record just before the switch
+  Vec3 tangential_force_after = Vec3::Ones();   // at the end of the run
+  FrictionState state_after = FrictionState::sticking;
+  double spring_change = -1.0;  // largest |coordinate at the end - at the switch|
+};
+
+SwitchOff switch_off_under_load(RestartPolicy restart) {
   const double f0 = 0.5, fn0 = 2.0;
   SuspensionDynamics system(pair_along_x(fn0 / kn), RateControl{0.0}, squeeze_terms(f0),
                             NeighbourSettings{0.5}, {}, FrictionParams{}, kn);
@@ -104,26 +114,73 @@ TEST(CriticalLoad, FrictionSwitchesOffWhenTheLoadFallsBelowFStarAndTheSpringIsZe
   // crossing time is checked to 10 rtol.
   system.set_spring_scale(1.0);
   std::vector<double> y = system.initial_state();
-  ASSERT_EQ(system.root_count(), 2u);
-  // Give the live spring a tangential stretch, which the switch must zero.
+  EXPECT_EQ(system.root_count(), 2u);
+  // A tangential stretch (along y, within the Coulomb limit), whose force the switch must drop.
   const std::size_t spring = system.dimension() - 3;
   y[spring + 1] = 1e-4;
-  CvodeIntegrator integrator(system, tight(), 0.0, y);
+  IntegratorSettings settings = tight();
+  settings.restart = restart;
+  CvodeIntegrator integrator(system, settings, 0.0, y);
   const double hysteresis = FrictionParams{}.hysteresis;
-  const double t_cross = std::log((fn0 - f0) / (1.0 - hysteresis - f0)) / (2.0 * kn);
-  double t_event = -1.0;
-  const double t_end = 3.0 * t_cross;
+  SwitchOff out;
+  out.timing.crossing = std::log((fn0 - f0) / (1.0 - hysteresis - f0)) / (2.0 * kn);
+  out.timing.tolerance = 10.0 * kn * settings.rtol / (2.0 * kn * (1.0 - f0));
+  const double t_end = 3.0 * out.timing.crossing;
+  std::vector<double> at_switch;
   while (integrator.time() < t_end) {
+    const double start = integrator.time();
+    const auto before = system.contact_records(integrator.state());
     const auto r = integrator.step(t_end);
-    if (r == CvodeIntegrator::StepResult::root && t_event < 0) t_event = integrator.time();
+    if (r == CvodeIntegrator::StepResult::root && out.timing.time < 0) {
+      out.timing.time = integrator.time();
+      out.timing.step_start = start;
+      out.tangential_force_before = before.at(0).tangential_force;
+      at_switch.assign(integrator.state().begin(), integrator.state().end());
+    }
     integrator.handle_roots();
     if (r == CvodeIntegrator::StepResult::reached) break;
   }
-  EXPECT_NEAR(t_event, t_cross, 10.0 * kn * tight().rtol / (2.0 * kn * (1.0 - f0)));
   EXPECT_EQ(system.events().friction_off, 1);
   EXPECT_EQ(system.events().friction_on, 0);
-  for (int c = 0; c < 3; ++c) EXPECT_EQ(integrator.state()[spring + c], 0.0);
-  EXPECT_EQ(integrator.statistics().restarts, 1);  // F_t jumps: a restart
+  out.restarts = integrator.statistics().restarts;
+  const auto records = system.contact_records(integrator.state());
+  EXPECT_EQ(records.size(), 1u);  // still in contact, at F_n = F0
+  if (!records.empty()) {
+    out.tangential_force_after = records[0].tangential_force;
+    out.state_after = records[0].state;
+  }
+  if (!at_switch.empty()) {
+    double change = 0.0;
+    for (int c = 0; c < 3; ++c)
+      change = std::max(change, std::abs(integrator.state()[spring + c] - at_switch[spring + c]));
+    out.spring_change = change;
+  }
+  return out;
+}
+
+// Friction off drops F_t to zero, a jump of the rates only: the spring's coordinates stay (and stay
+// frozen), so CVODE restarts only under on_jumps, which locates the switch at the crossing; by
+// default it is made at the end of the step that crosses.
+TEST(CriticalLoad, FrictionSwitchesOffWhenTheLoadFallsBelowFStarAndTheTangentialForceDrops) {
+  const SwitchOff located = switch_off_under_load(RestartPolicy::on_jumps);
+  EXPECT_NEAR(located.timing.time, located.timing.crossing, located.timing.tolerance);
+  EXPECT_EQ(located.restarts, 1);
+  // From the restart on, the spring's rate is zero: its coordinates stay where they were, not
+  // zeroed. (Without a restart, BDF's history moves them a little for a few steps; no force
+  // depends on them until friction on anchors them anew.)
+  EXPECT_LT(located.spring_change, 1e-12);
+
+  const SwitchOff step_end = switch_off_under_load(RestartPolicy::on_state_jumps);
+  EXPECT_LT(step_end.timing.step_start, step_end.timing.crossing + step_end.timing.tolerance);
+  EXPECT_GT(step_end.timing.time, step_end.timing.crossing - step_end.timing.tolerance);
+  EXPECT_EQ(step_end.restarts, 0);
+
+  for (const SwitchOff& run : {located, step_end}) {
+    // The stretch relaxes under drag from k_t 1e-4 = 0.05 F*, but is far from zero at the switch.
+    EXPECT_GT(run.tangential_force_before.y(), 0.01);
+    EXPECT_EQ(run.state_after, FrictionState::frictionless);
+    EXPECT_EQ(run.tangential_force_after, Vec3::Zero());
+  }
 }
 
 TEST(CriticalLoad, ALoadHoveringAtFStarDoesNotChatter) {

@@ -12,7 +12,7 @@ namespace thicken {
 // Friction events so far, by kind.
 struct FrictionEventCounts {
   long friction_on = 0;     // F_n rose through F*
-  long friction_off = 0;    // F_n fell below F* (1 - hysteresis): spring zeroed
+  long friction_off = 0;    // F_n fell below F* (1 - hysteresis): F_t dropped to zero
   long stick_to_slide = 0;  // k_t |xi| reached the Coulomb limit
   long slide_to_stick = 0;  // it fell back below
   long relayouts = 0;       // spring-slot layouts rebuilt (integrator re-created)
@@ -36,8 +36,9 @@ struct DynamicsTimeSplit {
 struct DynamicsSnapshot {
   // The head of the ODE state: unwrapped centres (3N) and the strain.
   std::vector<double> coordinates;
-  // The contacts that are frictional (sticking or sliding), sorted, with their springs (3 each).
-  // Frictionless contacts carry no spring (it is zero), so they need no entry.
+  // The contacts that are frictional (sticking or sliding), sorted, with their springs (3 each,
+  // relative to their anchors). Frictionless contacts exert no tangential force and start afresh
+  // at their next friction on, so they need no entry.
   std::vector<NeighbourPair> frictional_pairs;
   std::vector<FrictionState> frictional_states;
   std::vector<double> springs;

@@ -137,9 +137,15 @@ class SuspensionDynamics final : public OdeSystem {
   }
   Mat3 stresslet_sum(std::size_t term, const Eigen::VectorXd& velocity, const Mat3& e) const;
   std::size_t spring_offset() const { return 3 * particles_.size() + 1; }
-  Vec3 spring(std::span<const double> y, std::size_t slot) const {
+  // A slot's spring coordinates in y are continuous through every switch: friction off leaves
+  // them (frozen, no force), friction on anchors them, and the spring xi_t is their displacement
+  // from the anchor. So no switch makes y jump, and CVODE need not restart at any (M6).
+  Vec3 spring_coordinates(std::span<const double> y, std::size_t slot) const {
     const std::size_t k = spring_offset() + 3 * slot;
     return Vec3(y[k], y[k + 1], y[k + 2]);
+  }
+  Vec3 spring(std::span<const double> y, std::size_t slot) const {
+    return spring_coordinates(y, slot) - spring_anchor_[slot];
   }
   struct SlotGeometry {
     Vec3 separation;  // r_j - r_i, nearest image
@@ -175,6 +181,7 @@ class SuspensionDynamics final : public OdeSystem {
   NeighbourList slot_list_;           // pairs within contact reach (range 0) + skin
   std::vector<NeighbourPair> slots_;  // the pairs owning spring slots, sorted
   std::vector<FrictionState> slot_state_;
+  std::vector<Vec3> spring_anchor_;      // each slot's spring coordinates at its last friction on
   std::vector<double> slot_layout_gap_;  // each slot's surface gap when the layout was built
   std::vector<double> last_relayout_state_;
   EventCounts events_;
