@@ -183,6 +183,47 @@ TEST(CriticalLoad, FrictionSwitchesOffWhenTheLoadFallsBelowFStarAndTheTangential
   }
 }
 
+// The spring of a contact that switches off and on again starts at zero however its coordinates
+// moved meanwhile (it is anchored at friction on, not zeroed at off), and checkpoints and relayouts
+// carry the spring relative to its anchor.
+TEST(CriticalLoad, ASpringSwitchedOffAndOnAgainStartsAtZeroFromWhereItsCoordinatesAre) {
+  SuspensionDynamics system(pair_along_x(2.0 / kn), RateControl{0.0}, squeeze_terms(2.0),
+                            NeighbourSettings{0.5}, {}, FrictionParams{}, kn);
+  std::vector<double> y = system.initial_state();
+  const std::size_t spring = system.dimension() - 3;
+  const double kt = 0.5 * kn;
+  auto tangential = [&](std::span<const double> state) {
+    return system.contact_records(state).at(0).tangential_force;
+  };
+  y[spring + 1] = 1e-4;
+  EXPECT_NEAR(tangential(y).y(), kt * 1e-4, 1e-15);
+
+  const std::vector<int> off{-1, 0}, on{+1, 0};
+  EXPECT_EQ(system.on_roots(0.0, y, off), EventJump::rate);
+  EXPECT_EQ(y[spring + 1], 1e-4);  // the coordinates stay
+  EXPECT_EQ(tangential(y), Vec3::Zero());
+
+  y[spring + 1] = 3e-4;  // wherever the coordinates are at the next friction on
+  EXPECT_EQ(system.on_roots(0.0, y, on), EventJump::rate);
+  EXPECT_EQ(tangential(y), Vec3::Zero());
+  y[spring + 1] += 2e-5;
+  EXPECT_NEAR(tangential(y).y(), kt * 2e-5, 1e-12);
+
+  const DynamicsSnapshot snap = system.snapshot(y);
+  ASSERT_EQ(snap.springs.size(), 3u);
+  EXPECT_NEAR(snap.springs[1], 2e-5, 1e-18);
+  const std::vector<double> restored = system.restore(snap);
+  EXPECT_NEAR(restored[spring + 1], 2e-5, 1e-18);
+  EXPECT_NEAR(tangential(restored).y(), kt * 2e-5, 1e-12);
+
+  y = restored;
+  y[spring + 1] += 1e-5;
+  const std::vector<double> relaid = system.new_layout(y);
+  ASSERT_EQ(relaid.size(), y.size());
+  EXPECT_NEAR(relaid[spring + 1], 3e-5, 1e-18);
+  EXPECT_NEAR(tangential(relaid).y(), kt * 3e-5, 1e-12);
+}
+
 TEST(CriticalLoad, ALoadHoveringAtFStarDoesNotChatter) {
   // F0 = F* exactly: F_n approaches F* from below and sits there to within the integration error:
   // it may be seen to reach F* once, never to switch back and forth.
