@@ -561,7 +561,7 @@ void SuspensionDynamics::root_jumps(std::span<EventJump> jump) const {
   for (std::size_t k = 0; k < slots_.size(); ++k) {
     const FrictionState s = slot_state_[k];
     // On: the spring's rate jumps; off: F_t drops to zero, the spring's coordinates stay.
-    jump[2 * k] = EventJump::rate;
+    jump[2 * k] = s == FrictionState::frictionless ? EventJump::rate : EventJump::force;
     // Slip drops the outward rate; re-sticking is smooth.
     jump[2 * k + 1] = s == FrictionState::sticking ? EventJump::rate : EventJump::none;
   }
@@ -585,11 +585,11 @@ EventJump SuspensionDynamics::on_roots(double, std::span<double> y, std::span<co
         ++events_.friction_on;
         worst(EventJump::rate);
       } else {
-        // Friction off: F_t drops to zero (a jump of the rates); the coordinates stay frozen
+        // Friction off: F_t drops to zero (the velocities jump); the coordinates stay frozen
         // until the next friction on anchors them again.
         s = FrictionState::frictionless;
         ++events_.friction_off;
-        worst(EventJump::rate);
+        worst(EventJump::force);
       }
       continue;  // a contact switched on or off needs no Coulomb switch at the same instant
     }

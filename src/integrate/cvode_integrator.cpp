@@ -200,8 +200,17 @@ void CvodeIntegrator::update_root_directions() {
 
 bool CvodeIntegrator::restarts_at(EventJump jump) const {
   // Without a restart CVODE carries on from its own history, so a jump in y always restarts.
-  return jump == EventJump::state || settings_.restart == RestartPolicy::every_event ||
-         (settings_.restart == RestartPolicy::on_jumps && jump == EventJump::rate);
+  switch (settings_.restart) {
+    case RestartPolicy::every_event:
+      return true;
+    case RestartPolicy::on_jumps:
+      return jump != EventJump::none;
+    case RestartPolicy::on_force_jumps:
+      return jump == EventJump::force || jump == EventJump::state;
+    case RestartPolicy::on_state_jumps:
+      return jump == EventJump::state;
+  }
+  return true;
 }
 
 bool CvodeIntegrator::mark_step_end_roots() {

@@ -388,8 +388,9 @@ constexpr std::array<std::pair<std::string_view, IntegrationMethod>, 4> method_n
     {"midpoint", IntegrationMethod::midpoint},
 }};
 
-constexpr std::array<std::pair<std::string_view, RestartPolicy>, 3> restart_names = {{
+constexpr std::array<std::pair<std::string_view, RestartPolicy>, 4> restart_names = {{
     {"on_state_jumps", RestartPolicy::on_state_jumps},
+    {"on_force_jumps", RestartPolicy::on_force_jumps},
     {"on_jumps", RestartPolicy::on_jumps},
     {"every_event", RestartPolicy::every_event},
 }};

@@ -158,11 +158,11 @@ SwitchOff switch_off_under_load(RestartPolicy restart) {
   return out;
 }
 
-// Friction off drops F_t to zero, a jump of the rates only: the spring's coordinates stay (and stay
-// frozen), so CVODE restarts only under on_jumps, which locates the switch at the crossing; by
-// default it is made at the end of the step that crosses.
+// Friction off drops F_t to zero, a jump of the forces only: the spring's coordinates stay (and
+// stay frozen), so CVODE restarts only under on_force_jumps (or on_jumps), which locates the switch
+// at the crossing; by default it is made at the end of the step that crosses.
 TEST(CriticalLoad, FrictionSwitchesOffWhenTheLoadFallsBelowFStarAndTheTangentialForceDrops) {
-  const SwitchOff located = switch_off_under_load(RestartPolicy::on_jumps);
+  const SwitchOff located = switch_off_under_load(RestartPolicy::on_force_jumps);
   EXPECT_NEAR(located.timing.time, located.timing.crossing, located.timing.tolerance);
   EXPECT_EQ(located.restarts, 1);
   // From the restart on, the spring's rate is zero: its coordinates stay where they were, not
@@ -199,7 +199,7 @@ TEST(CriticalLoad, ASpringSwitchedOffAndOnAgainStartsAtZeroFromWhereItsCoordinat
   EXPECT_NEAR(tangential(y).y(), kt * 1e-4, 1e-15);
 
   const std::vector<int> off{-1, 0}, on{+1, 0};
-  EXPECT_EQ(system.on_roots(0.0, y, off), EventJump::rate);
+  EXPECT_EQ(system.on_roots(0.0, y, off), EventJump::force);
   EXPECT_EQ(y[spring + 1], 1e-4);  // the coordinates stay
   EXPECT_EQ(tangential(y), Vec3::Zero());
 

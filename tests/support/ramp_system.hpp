@@ -1,7 +1,8 @@
 #pragma once
 // y' = 1 until y reaches 1, then y' = 2: a switch that makes only f jump, watched upwards; after it
 // the function is -1, on its unwatched side. It declares itself as `declared` to the integrator
-// (OdeSystem::root_jumps), which decides whether CVODE locates it.
+// (OdeSystem::root_jumps), which decides whether CVODE locates it, and reports the same jump once
+// made (a declared jump in y reports a jump in f: a switch that turns out milder than declared).
 #include "thicken/integrate/ode_system.hpp"
 
 namespace thicken::testing {
@@ -24,7 +25,7 @@ class RampSystem : public OdeSystem {
       switched = true;
       switch_time = t;
     }
-    return EventJump::rate;
+    return declared_ == EventJump::state ? EventJump::rate : declared_;
   }
   bool switched = false;
   double switch_time = -1.0;

@@ -25,9 +25,10 @@ inline const char* integration_method_name(IntegrationMethod m) {
   return "unknown";
 }
 
-// When CVODE restarts (drops its history) at an event: at every one; where f or y jumps; or only
-// where y jumps (a jump in f alone left to the error control). A jump in y always restarts.
-enum class RestartPolicy { every_event, on_jumps, on_state_jumps };
+// When CVODE restarts (drops its history) at an event: at every one; where f or y jumps; where
+// the forces (EventJump::force) or y jump; or only where y jumps (a jump in f alone left to the
+// error control). A jump in y always restarts.
+enum class RestartPolicy { every_event, on_jumps, on_force_jumps, on_state_jumps };
 
 struct IntegratorSettings {
   IntegrationMethod method = IntegrationMethod::bdf;

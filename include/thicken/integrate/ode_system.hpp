@@ -7,9 +7,11 @@
 
 namespace thicken {
 
-// What a switch at a root does to the ODE: nothing discontinuous, a jump in f, or a jump in y
+// What a switch at a root does to the ODE, from mild to severe: nothing discontinuous; a jump in
+// f confined to auxiliary components (rate: the velocities of a mechanical system stay
+// continuous); a jump in f of the main coordinates too (force: the velocities jump); a jump in y
 // (and so in f).
-enum class EventJump { none, rate, state };
+enum class EventJump { none, rate, force, state };
 
 // Whether g is on the watched side of zero of a root watched one way (+1: g > 0, -1: g < 0): where
 // a switch not located is made (OdeSystem::root_jumps). Never for a root watched both ways (0).

@@ -108,8 +108,8 @@ TEST(CvodeIntegrator, RootIsLocatedAtTheExactTimeAndRestartsAreCounted) {
 
 TEST(CvodeIntegrator, RestartPolicyDecidesWhetherAJumpInFRestarts) {
   for (auto [policy, restarts] :
-       {std::pair{RestartPolicy::on_state_jumps, 0}, std::pair{RestartPolicy::on_jumps, 1},
-        std::pair{RestartPolicy::every_event, 1}}) {
+       {std::pair{RestartPolicy::on_state_jumps, 0}, std::pair{RestartPolicy::on_force_jumps, 0},
+        std::pair{RestartPolicy::on_jumps, 1}, std::pair{RestartPolicy::every_event, 1}}) {
     Decay sys(1.0, 0.5);
     IntegratorSettings s;
     s.restart = policy;
@@ -155,6 +155,14 @@ TEST(CvodeIntegrator, ASwitchWithoutRestartIsMadeAtTheEndOfTheStepThatCrossesUnl
   EXPECT_NEAR(step_end.y_end, step_end.switch_time + 2.0 * (2.0 - step_end.switch_time), 1e-8);
   EXPECT_EQ(step_end.stats.restarts, 0);
   EXPECT_EQ(step_end.stats.roots_found, 1);
+
+  // on_force_jumps restarts at (so locates) a jump of the forces, not one of auxiliary rates.
+  const RampRun force = run_ramp(EventJump::force, RestartPolicy::on_force_jumps);
+  EXPECT_NEAR(force.switch_time, 1.0, 1e-8);
+  EXPECT_EQ(force.stats.restarts, 1);
+  const RampRun rate = run_ramp(EventJump::rate, RestartPolicy::on_force_jumps);
+  EXPECT_EQ(rate.switch_time, step_end.switch_time);
+  EXPECT_EQ(rate.stats.restarts, 0);
 
   // Located (declared a jump in y) but then not restarted, because the switch turns out to move
   // f only: CVODE still goes on from the end of its step, so the trajectory is the same to the
