@@ -486,30 +486,65 @@ void SuspensionDynamics::write_rates(std::span<const double> y, std::span<double
   ydot[strain_index()] = shear_rate_;
   if (!friction_) return;
   const ScopedTimer timer(time_.friction);
-  const Vec3 vorticity(0.0, 0.5 * shear_rate_, 0.0);  // Omega_inf (M1)
   for (std::size_t k = 0; k < slots_.size(); ++k) {
-    Vec3 rate = Vec3::Zero();
-    if (slot_state_[k] != FrictionState::frictionless) {
-      const SlotGeometry& g = slot_geometry_[k];
-      const NeighbourPair& p = slots_[k];
-      // Relative velocity of j's image: the affine part is gamma_dot d_z e_x exactly (M1).
-      const Vec3 relative = Vec3(shear_rate_ * g.separation.z(), 0.0, 0.0) +
-                            velocity_.segment<3>(6 * p.j) - velocity_.segment<3>(6 * p.i);
-      const Vec3 omega_i = vorticity + velocity_.segment<3>(6 * p.i + 3);
-      const Vec3 omega_j = vorticity + velocity_.segment<3>(6 * p.j + 3);
-      // Relative tangential surface velocity u_t (M5).
-      Vec3 surface =
-          relative -
-          (particles_.radius[p.i] * omega_i + particles_.radius[p.j] * omega_j).cross(g.normal);
-      surface -= surface.dot(g.normal) * g.normal;
-      const Vec3 n_dot = (relative - relative.dot(g.normal) * g.normal) / g.distance;
-      const double fn_dot =
-          g.normal_force > 0.0 ? -normal_stiffness_ * relative.dot(g.normal) : 0.0;
-      rate = friction_->spring_rate(slot_state_[k], spring(y, k), g.normal, n_dot, surface,
-                                    g.normal_force, fn_dot);
-    }
+    const Vec3 rate = slot_state_[k] == FrictionState::frictionless
+                          ? Vec3::Zero()
+                          : slot_spring_rate(k, slot_geometry_[k], y, velocity_, shear_rate_);
     for (int c = 0; c < 3; ++c)
       ydot[spring_offset() + 3 * k + static_cast<std::size_t>(c)] = rate[c];
+  }
+  if (!probing_) {
+    main_velocity_ = velocity_;
+    main_shear_rate_ = shear_rate_;
+  }
+}
+
+Vec3 SuspensionDynamics::slot_spring_rate(std::size_t k, const SlotGeometry& g,
+                                          std::span<const double> y,
+                                          const Eigen::VectorXd& velocity,
+                                          double shear_rate) const {
+  const Vec3 vorticity(0.0, 0.5 * shear_rate, 0.0);  // Omega_inf (M1)
+  const NeighbourPair& p = slots_[k];
+  // Relative velocity of j's image: the affine part is gamma_dot d_z e_x exactly (M1).
+  const Vec3 relative = Vec3(shear_rate * g.separation.z(), 0.0, 0.0) +
+                        velocity.segment<3>(6 * p.j) - velocity.segment<3>(6 * p.i);
+  const Vec3 omega_i = vorticity + velocity.segment<3>(6 * p.i + 3);
+  const Vec3 omega_j = vorticity + velocity.segment<3>(6 * p.j + 3);
+  // Relative tangential surface velocity u_t (M5).
+  Vec3 surface =
+      relative -
+      (particles_.radius[p.i] * omega_i + particles_.radius[p.j] * omega_j).cross(g.normal);
+  surface -= surface.dot(g.normal) * g.normal;
+  const Vec3 n_dot = (relative - relative.dot(g.normal) * g.normal) / g.distance;
+  const double fn_dot = g.normal_force > 0.0 ? -normal_stiffness_ * relative.dot(g.normal) : 0.0;
+  return friction_->spring_rate(slot_state_[k], spring(y, k), g.normal, n_dot, surface,
+                                g.normal_force, fn_dot);
+}
+
+void SuspensionDynamics::switched_rates(std::span<const double> y, double step,
+                                        std::vector<std::pair<std::size_t, double>>& rates) {
+  rates.clear();
+  if (!friction_ || main_velocity_.size() != 6 * static_cast<Eigen::Index>(particles_.size()))
+    return;
+  const auto r = positions(y);
+  const double gamma = strain(y);
+  for (const SwitchedSlot& s : switched_slots_) {
+    // At a switch the forces are continuous (F_t starts at zero, or stays at the Coulomb limit),
+    // so the last main evaluation's velocities hold on both sides and give the new rate exactly.
+    Vec3 rate = slot_spring_rate(s.slot, slot_geometry(r, gamma, s.slot), y, main_velocity_,
+                                 main_shear_rate_);
+    if (s.switched_on) {
+      // A new spring relaxes towards its sticking stretch at lambda = k_t times the contact's
+      // relative tangential mobility, often within the step: the mean rate over the step is
+      // then that of backward Euler, rate / (1 + step lambda). The mobility is a share of the
+      // pair's Stokes mobility (lubrication and the contact network resist the rest).
+      const NeighbourPair& p = slots_[s.slot];
+      const double lambda = kSwitchOnMobilityShare * friction_->tangential_stiffness() *
+                            (1.0 / drag_translational_[p.i] + 1.0 / drag_translational_[p.j]);
+      rate /= 1.0 + step * lambda;
+    }
+    for (std::size_t c = 0; c < 3; ++c)
+      rates.emplace_back(spring_offset() + 3 * s.slot + c, rate[c]);
   }
 }
 
@@ -570,6 +605,7 @@ void SuspensionDynamics::root_jumps(std::span<EventJump> jump) const {
 EventJump SuspensionDynamics::on_roots(double, std::span<double> y, std::span<const int> which) {
   const ScopedTimer timer(time_.events);
   EventJump jump = EventJump::none;
+  switched_slots_.clear();
   auto worst = [&jump](EventJump j) {
     if (static_cast<int>(j) > static_cast<int>(jump)) jump = j;
   };
@@ -582,6 +618,7 @@ EventJump SuspensionDynamics::on_roots(double, std::span<double> y, std::span<co
         // here too; the slip function's offset makes the first slip a clean upward crossing.)
         s = FrictionState::sticking;
         spring_anchor_[k] = spring_coordinates(y, k);
+        switched_slots_.push_back({k, true});
         ++events_.friction_on;
         worst(EventJump::rate);
       } else {
@@ -596,6 +633,7 @@ EventJump SuspensionDynamics::on_roots(double, std::span<double> y, std::span<co
     if (which[2 * k + 1] != 0) {
       if (s == FrictionState::sticking) {
         s = FrictionState::sliding;  // the outward radial rate is dropped: a jump in d xi/dt
+        switched_slots_.push_back({k, false});
         ++events_.stick_to_slide;
         worst(EventJump::rate);
       } else if (s == FrictionState::sliding) {
@@ -729,6 +767,8 @@ std::vector<double> SuspensionDynamics::restore(const DynamicsSnapshot& snapshot
   if (solver_) solver_->forget_history();
   rate_guess_ = 0.0;  // the next evaluation solves both parts to cg_tolerance
   base_.valid = false;
+  switched_slots_.clear();
+  main_velocity_.resize(0);
   events_ = snapshot.events;
   time_ = snapshot.time_split;
   if (!friction_) return y;

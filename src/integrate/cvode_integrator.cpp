@@ -292,8 +292,33 @@ void CvodeIntegrator::handle_roots() {
   root_pending_ = false;
   const EventJump jump = system_.on_roots(t_, y_, root_info_);
   g_time_ = std::numeric_limits<double>::quiet_NaN();  // the functions have changed
-  if (restarts_at(jump)) restart(t_, y_);
+  if (restarts_at(jump))
+    restart(t_, y_);
+  else if (jump != EventJump::none && settings_.follow_switched_rates)
+    follow_switched_rates();
   update_root_directions();
+}
+
+void CvodeIntegrator::follow_switched_rates() {
+  // Between steps CVODE's history is the Nordsieck array z_j = h^j y^(j) / j! at the last step h
+  // (it is rescaled to the next step when that step starts, cvode.c). Setting z_1 = h y' of a
+  // component makes its next prediction follow y'; its higher columns keep their old values.
+  // CVodeGetNonlinearSystemData hands out z_1 itself.
+  long steps = 0;
+  check(CVodeGetNumSteps(h_->mem, &steps), "CVodeGetNumSteps");
+  double h = 0.0;
+  check(CVodeGetLastStep(h_->mem, &h), "CVodeGetLastStep");
+  if (steps == 0 || !(h > 0.0)) return;
+  system_.switched_rates(y_, h, switched_rates_);
+  if (switched_rates_.empty()) return;
+  double t_current = 0.0, gamma = 0.0, rl1 = 0.0;
+  N_Vector predicted = nullptr, y = nullptr, f = nullptr, z1 = nullptr;
+  void* data = nullptr;
+  check(CVodeGetNonlinearSystemData(h_->mem, &t_current, &predicted, &y, &f, &gamma, &rl1, &z1,
+                                    &data),
+        "CVodeGetNonlinearSystemData");
+  double* z = N_VGetArrayPointer(z1);
+  for (const auto& [component, rate] : switched_rates_) z[component] = h * rate;
 }
 
 void CvodeIntegrator::interpolate(double t, std::span<double> y) const {

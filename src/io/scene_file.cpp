@@ -535,9 +535,10 @@ NeighbourSettings parse_neighbours(const TableReader& top) {
 }
 
 IntegratorSettings parse_integrator(const TableReader& top) {
-  const auto t = top.table(
-      "integrator", {"method", "rtol", "atol", "max_steps", "max_order", "max_step", "restart",
-                     "disp_max", "spring_scale", "nonlinear_convergence", "linear_convergence"});
+  const auto t =
+      top.table("integrator", {"method", "rtol", "atol", "max_steps", "max_order", "max_step",
+                               "restart", "disp_max", "spring_scale", "nonlinear_convergence",
+                               "linear_convergence", "follow_switched_rates"});
   IntegratorSettings s;
   if (!t) return s;
   s.method = get_choice(*t, "method", method_names, s.method);
@@ -559,6 +560,8 @@ IntegratorSettings parse_integrator(const TableReader& top) {
                                            s.nonlinear_convergence);
   s.linear_convergence =
       t->get<double>("linear_convergence", number(open_closed(0.0, 1.0)), s.linear_convergence);
+  s.follow_switched_rates =
+      t->get<bool>("follow_switched_rates", boolean(), s.follow_switched_rates);
   return s;
 }
 
@@ -741,7 +744,8 @@ nlohmann::json to_json(const RunSetup& setup) {
         {"disp_max", integrator.disp_max},
         {"spring_scale", integrator.spring_scale},
         {"nonlinear_convergence", integrator.nonlinear_convergence},
-        {"linear_convergence", integrator.linear_convergence}}},
+        {"linear_convergence", integrator.linear_convergence},
+        {"follow_switched_rates", integrator.follow_switched_rates}}},
       {"force_balance",
        {{"solver", std::string(linear_solver_name(setup.force_balance.solver))},
         {"cg_tolerance", setup.force_balance.cg_tolerance},

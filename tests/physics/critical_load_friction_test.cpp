@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "support/constant_squeeze.hpp"
+#include "thicken/core/units.hpp"
 #include "thicken/dynamics/suspension_dynamics.hpp"
 #include "thicken/integrate/cvode_integrator.hpp"
 #include "thicken/rheology/contact_statistics.hpp"
@@ -222,6 +223,65 @@ TEST(CriticalLoad, ASpringSwitchedOffAndOnAgainStartsAtZeroFromWhereItsCoordinat
   ASSERT_EQ(relaid.size(), y.size());
   EXPECT_NEAR(relaid[spring + 1], 3e-5, 1e-18);
   EXPECT_NEAR(tangential(relaid).y(), kt * 3e-5, 1e-12);
+}
+
+// The rates a switch hands to CVODE's history (OdeSystem::switched_rates) are those of the
+// right-hand side after the switch: forces are continuous there (F_t starts at zero, or stays at
+// the Coulomb limit), so the velocities of the evaluation before it hold. A new spring's mean rate
+// over a step of length h is backward Euler's, rate / (1 + h lambda), lambda = 0.3 k_t times the
+// pair's Stokes mobility.
+TEST(CriticalLoad, TheRatesASwitchGivesTheHistoryAreTheRightHandSidesAfterIt) {
+  const std::vector<int> on{+1, 0}, slip{0, +1};
+  auto spring_rates = [](SuspensionDynamics& system, std::span<const double> y) {
+    std::vector<double> ydot(system.dimension());
+    system.rhs(0.0, y, ydot);
+    return std::vector<double>(ydot.end() - 3, ydot.end());
+  };
+  auto rates_of = [](SuspensionDynamics& system, std::span<const double> y, double step) {
+    std::vector<std::pair<std::size_t, double>> rates;
+    system.switched_rates(y, step, rates);
+    return rates;
+  };
+  // Friction on: two unit spheres side by side in shear flow, whose rotation with the vorticity
+  // slides their surfaces past each other at the contact.
+  {
+    SuspensionDynamics system(pair_along_x(0.5 / kn), RateControl{1.0}, squeeze_terms(0.5),
+                              NeighbourSettings{0.5}, {}, FrictionParams{}, kn);
+    const std::vector<double> y0 = system.initial_state();
+    std::vector<double> y = y0;
+    spring_rates(system, y);  // the main evaluation before the switch
+    EXPECT_EQ(system.on_roots(0.0, y, on), EventJump::rate);
+    const auto at_once = rates_of(system, y, 0.0);
+    const double h = 1e-3;
+    const auto over_step = rates_of(system, y, h);
+    const std::vector<double> after = spring_rates(system, y);
+    ASSERT_EQ(at_once.size(), 3u);
+    ASSERT_EQ(over_step.size(), 3u);
+    const double lambda = 0.3 * 0.5 * kn * 2.0 / units::translational_drag(1.0);
+    for (std::size_t c = 0; c < 3; ++c) {
+      EXPECT_EQ(at_once[c].first, system.dimension() - 3 + c);
+      EXPECT_NEAR(at_once[c].second, after[c], 1e-14);
+      EXPECT_NEAR(over_step[c].second, after[c] / (1.0 + h * lambda), 1e-14);
+    }
+    EXPECT_GT(std::abs(after[2]), 0.5);  // u_t = (a_i + a_j) gamma_dot / 2 along z
+  }
+  // Stick to slide: a spring stretched just beyond the Coulomb limit mu F_n / k_t, along the
+  // shear's relative surface velocity (gamma_dot (a_i + a_j) / 2 along z), fast enough to beat
+  // the spring's own relaxation: its outward rate is dropped.
+  {
+    SuspensionDynamics system(pair_along_x(2.0 / kn), RateControl{20.0}, squeeze_terms(2.0),
+                              NeighbourSettings{0.5}, {}, FrictionParams{}, kn);
+    std::vector<double> y = system.initial_state();
+    y[system.dimension() - 1] = 1.01 * 2.0 / (0.5 * kn);
+    const std::vector<double> sticking = spring_rates(system, y);
+    EXPECT_EQ(system.on_roots(0.0, y, slip), EventJump::rate);
+    const auto rates = rates_of(system, y, 1e-3);
+    const std::vector<double> sliding = spring_rates(system, y);
+    ASSERT_EQ(rates.size(), 3u);
+    for (std::size_t c = 0; c < 3; ++c) EXPECT_NEAR(rates[c].second, sliding[c], 1e-14);
+    EXPECT_GT(sticking[2], 1.0);         // outward
+    EXPECT_NEAR(sliding[2], 0.0, 1e-9);  // dropped (F_n, so the limit, nearly steady)
+  }
 }
 
 TEST(CriticalLoad, ALoadHoveringAtFStarDoesNotChatter) {

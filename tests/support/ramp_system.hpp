@@ -27,6 +27,14 @@ class RampSystem : public OdeSystem {
     }
     return declared_ == EventJump::state ? EventJump::rate : declared_;
   }
+  // With reports_new_rate: the new rate 2, for CVODE's history (IntegratorSettings::
+  // follow_switched_rates).
+  void switched_rates(std::span<const double>, double,
+                      std::vector<std::pair<std::size_t, double>>& rates) override {
+    rates.clear();
+    if (reports_new_rate && switched) rates.emplace_back(0, 2.0);
+  }
+  bool reports_new_rate = false;
   bool switched = false;
   double switch_time = -1.0;
 

@@ -70,6 +70,9 @@ class SuspensionDynamics final : public OdeSystem {
   void root_directions(std::span<int> direction) const override;
   void root_jumps(std::span<EventJump> jump) const override;
   EventJump on_roots(double t, std::span<double> y, std::span<const int> which) override;
+  // The new spring rates of the last on_roots' friction-on and stick-to-slide switches.
+  void switched_rates(std::span<const double> y, double step,
+                      std::vector<std::pair<std::size_t, double>>& rates) override;
 
   using EventCounts = FrictionEventCounts;
   const EventCounts& events() const { return events_; }
@@ -147,6 +150,7 @@ class SuspensionDynamics final : public OdeSystem {
   Vec3 spring(std::span<const double> y, std::size_t slot) const {
     return spring_coordinates(y, slot) - spring_anchor_[slot];
   }
+
   struct SlotGeometry {
     Vec3 separation;  // r_j - r_i, nearest image
     Vec3 normal;
@@ -154,6 +158,9 @@ class SuspensionDynamics final : public OdeSystem {
     double normal_force = 0.0;  // k_n overlap, 0 out of contact
   };
   SlotGeometry slot_geometry(std::span<const Vec3> r, double strain, std::size_t slot) const;
+  // d xi / dt of a frictional slot at geometry g, from non-affine velocities and the shear rate.
+  Vec3 slot_spring_rate(std::size_t slot, const SlotGeometry& g, std::span<const double> y,
+                        const Eigen::VectorXd& velocity, double shear_rate) const;
   void add_friction_forces(std::span<const double> y);
   void build_slots(std::span<const Vec3> r, double strain);
 
@@ -186,6 +193,19 @@ class SuspensionDynamics final : public OdeSystem {
   std::vector<double> last_relayout_state_;
   EventCounts events_;
   TimeSplit time_;
+  // The switches of the last on_roots whose spring rate jumps (friction on, stick to slide), for
+  // switched_rates, which takes the velocities of the last main evaluation.
+  struct SwitchedSlot {
+    std::size_t slot;
+    bool switched_on;
+  };
+  std::vector<SwitchedSlot> switched_slots_;
+  Eigen::VectorXd main_velocity_;
+  double main_shear_rate_ = 0.0;
+  // The share of a pair's Stokes mobility that a new spring relaxes with (switched_rates):
+  // 0.1 and 0.3 took 1.7x fewer right-hand sides on the paper's N = 2000 scene at 10 sigma0,
+  // 1 (Stokes drag alone) 1.3x (docs/performance.md, session 10).
+  static constexpr double kSwitchOnMobilityShare = 0.3;
   std::vector<SlotGeometry> slot_geometry_;  // scratch of one evaluation
   Mat3 friction_virial_ = Mat3::Zero();
   long neighbour_builds_before_ = 0;  // by the dynamics a restored snapshot came from

@@ -47,6 +47,9 @@ class CvodeIntegrator final : public Integrator {
   void create(double t0, double first_step);  // makes h_ for the current y_, system_, settings_
   void update_root_directions();              // and which roots CVODE locates
   bool restarts_at(EventJump jump) const;
+  // Writes the system's switched rates into CVODE's history after an unrestarted switch.
+  void follow_switched_rates();
+  std::vector<std::pair<std::size_t, double>> switched_rates_;
   bool mark_step_end_roots();  // sets root_info_ for the unlocated roots past zero at (t_, y_)
   std::unique_ptr<Handles> h_;
   OdeSystem& system_;

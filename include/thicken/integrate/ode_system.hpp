@@ -71,6 +71,14 @@ class OdeSystem {
                              std::span<const int> /*which*/) {
     return EventJump::none;
   }
+  // After an on_roots that the integrator does not restart at: for the components whose rate
+  // jumped there and is known without a full evaluation of f, their mean rate over the next
+  // `step` (component, rate). The integrator puts them into its history, so that its next
+  // prediction follows the new rates instead of extrapolating the old ones. Default: none.
+  virtual void switched_rates(std::span<const double> /*y*/, double /*step*/,
+                              std::vector<std::pair<std::size_t, double>>& rates) {
+    rates.clear();
+  }
 
   // A system whose state layout changes (e.g. spring slots following the neighbour list) says so
   // here; the integrator then restarts from new_layout(y), whose size is the new dimension().

@@ -126,8 +126,9 @@ struct RampRun {
   IntegratorStatistics stats;
 };
 
-RampRun run_ramp(EventJump declared, RestartPolicy policy) {
+RampRun run_ramp(EventJump declared, RestartPolicy policy, bool reports_new_rate = false) {
   testing::RampSystem sys(declared);
+  sys.reports_new_rate = reports_new_rate;
   IntegratorSettings s;
   s.rtol = 1e-10;
   s.atol = 1e-14;
@@ -173,6 +174,21 @@ TEST(CvodeIntegrator, ASwitchWithoutRestartIsMadeAtTheEndOfTheStepThatCrossesUnl
   EXPECT_EQ(located_unused.stats.steps, step_end.stats.steps);
   EXPECT_EQ(located_unused.stats.rhs_evals, step_end.stats.rhs_evals);
   EXPECT_GT(located_unused.stats.root_evals, step_end.stats.root_evals);
+}
+
+// After a switch without restart, CVODE's history extrapolates the old rate 1 into the next step;
+// given the new rate 2 (OdeSystem::switched_rates), its prediction is exact from the switch on: the
+// same trajectory (of a switch at the step's end), without the error-test failures and short
+// steps that the kink costs otherwise.
+TEST(CvodeIntegrator, ASwitchedRateGivenToTheHistoryIsFollowedWithoutTheKinksCost) {
+  const RampRun kinked = run_ramp(EventJump::rate, RestartPolicy::on_state_jumps, false);
+  const RampRun followed = run_ramp(EventJump::rate, RestartPolicy::on_state_jumps, true);
+  EXPECT_EQ(followed.switch_time, kinked.switch_time);  // the same steps up to the switch
+  EXPECT_NEAR(followed.y_end, followed.switch_time + 2.0 * (2.0 - followed.switch_time), 1e-8);
+  EXPECT_EQ(followed.stats.restarts, 0);
+  EXPECT_GT(kinked.stats.error_test_failures, 0);
+  EXPECT_EQ(followed.stats.error_test_failures, 0);
+  EXPECT_LT(followed.stats.steps, kinked.stats.steps);  // 50 against 55 (max_step 0.05)
 }
 
 TEST(CvodeIntegrator, ExceptionInRightHandSideSurfacesAsItself) {
