@@ -66,6 +66,12 @@ void BlockLdlt::analyse(const ResistanceMatrix& r) {
     std::copy(rows[i].begin(), rows[i].end(), column_.begin() + row_begin_[i]);
 }
 
+std::size_t BlockLdlt::exact_factor_blocks(const ResistanceMatrix& r) {
+  BlockLdlt symbolic;
+  symbolic.analyse(r);
+  return symbolic.column_.size();
+}
+
 void BlockLdlt::compute(const ResistanceMatrix& r) {
   analyse(r);
   l_.assign(column_.size(), Mat6::Zero());

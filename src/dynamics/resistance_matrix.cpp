@@ -1,6 +1,7 @@
 #include "thicken/dynamics/resistance_matrix.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 namespace thicken {
 
@@ -19,6 +20,16 @@ void ResistanceMatrix::add_pair(std::uint32_t i, std::uint32_t j, const PairResi
   diagonal_[i] += r.ii;
   diagonal_[j] += r.jj;
   off_diagonal_.push_back({i, j, r.ij});
+}
+
+void ResistanceMatrix::sparsified(const ResistanceMatrix& r, double threshold) {
+  diagonal_ = r.diagonal_;
+  off_diagonal_.clear();
+  std::vector<double> scale(diagonal_.size());
+  for (std::size_t p = 0; p < diagonal_.size(); ++p) scale[p] = diagonal_[p].cwiseAbs().maxCoeff();
+  for (const auto& b : r.off_diagonal_)
+    if (b.block.cwiseAbs().maxCoeff() >= threshold * std::sqrt(scale[b.i] * scale[b.j]))
+      off_diagonal_.push_back(b);
 }
 
 void ResistanceMatrix::multiply(const Eigen::VectorXd& x, Eigen::VectorXd& y) const {

@@ -109,7 +109,20 @@ class ConjugateGradient final : public ResistanceSolver {
       if (factor_.particles() != n ||
           stale_iterations_ >= kStaleFactorisations * factorisation_in_iterations_ ||
           last_main_iterations_ > settings_.cg_refresh_iterations) {
-        factor_.compute(r);
+        // Whether to drop weak couplings is decided once per size (and history), from the fill
+        // an exact factor would have.
+        if (factor_.particles() != n || !drop_decided_) {
+          drop_decided_ = true;
+          drop_couplings_ = settings_.factor_drop_coupling > 0.0 &&
+                            static_cast<double>(BlockLdlt::exact_factor_blocks(r)) >
+                                kSparseFactorFill * static_cast<double>(r.off_diagonal().size());
+        }
+        if (drop_couplings_) {
+          sparse_.sparsified(r, settings_.factor_drop_coupling);
+          factor_.compute(sparse_);
+        } else {
+          factor_.compute(r);
+        }
         ++stats_.symbolic_analyses;
         stats_.factor_non_zeros = 36 * (2 * factor_.factor_blocks() + n);
         last_main_iterations_ = 0;
@@ -151,6 +164,7 @@ class ConjugateGradient final : public ResistanceSolver {
   void forget_history() override {
     last_.clear();
     factor_ = BlockLdlt();
+    drop_decided_ = false;
   }
 
   void solve(const Eigen::VectorXd& b, Eigen::VectorXd& x, int slot) override {
@@ -252,6 +266,8 @@ class ConjugateGradient final : public ResistanceSolver {
   bool lagged_;
   BlockLdlt factor_;
   int last_main_iterations_ = 0;
+  ResistanceMatrix sparse_;  // R without its weak couplings, factorised instead of R
+  bool drop_decided_ = false, drop_couplings_ = false;
   double stale_iterations_ = 0.0;             // iterations beyond one per solve since the factor
   double factorisation_in_iterations_ = 0.0;  // what a factorisation costs, in CG iterations
   std::vector<Mat6> inverse_diagonal_;

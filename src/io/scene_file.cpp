@@ -566,10 +566,10 @@ IntegratorSettings parse_integrator(const TableReader& top) {
 }
 
 ForceBalanceSettings parse_force_balance(const TableReader& top) {
-  const auto t =
-      top.table("force_balance", {"solver", "cg_tolerance", "cg_probe_tolerance",
-                                  "cg_max_iterations", "cg_preconditioner", "cg_refresh_iterations",
-                                  "freeze_probe_resistance", "probe_solve"});
+  const auto t = top.table(
+      "force_balance",
+      {"solver", "cg_tolerance", "cg_probe_tolerance", "cg_max_iterations", "cg_preconditioner",
+       "cg_refresh_iterations", "freeze_probe_resistance", "probe_solve", "factor_drop_coupling"});
   ForceBalanceSettings s;
   s.cg_tolerance = s.cg_probe_tolerance = 0.0;  // not given: parse_scene derives them from rtol
   if (!t) return s;
@@ -584,6 +584,8 @@ ForceBalanceSettings parse_force_balance(const TableReader& top) {
   s.freeze_probe_resistance =
       t->get<bool>("freeze_probe_resistance", boolean(), s.freeze_probe_resistance);
   s.probe_solve = get_choice(*t, "probe_solve", probe_solve_names, s.probe_solve);
+  s.factor_drop_coupling =
+      t->get<double>("factor_drop_coupling", number(closed_open(0.0, 1.0)), s.factor_drop_coupling);
   return s;
 }
 
@@ -755,7 +757,8 @@ nlohmann::json to_json(const RunSetup& setup) {
          std::string(cg_preconditioner_name(setup.force_balance.cg_preconditioner))},
         {"cg_refresh_iterations", setup.force_balance.cg_refresh_iterations},
         {"freeze_probe_resistance", setup.force_balance.freeze_probe_resistance},
-        {"probe_solve", std::string(probe_solve_name(setup.force_balance.probe_solve))}}},
+        {"probe_solve", std::string(probe_solve_name(setup.force_balance.probe_solve))},
+        {"factor_drop_coupling", setup.force_balance.factor_drop_coupling}}},
       {"run",
        {{"strain", setup.strain},
         {"output_interval", setup.output.interval},

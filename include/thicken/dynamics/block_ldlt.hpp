@@ -23,6 +23,9 @@ class BlockLdlt {
   void apply(const Eigen::VectorXd& x, Eigen::VectorXd& z) const;
   std::size_t particles() const { return n_; }
   std::size_t factor_blocks() const { return column_.size(); }  // off-diagonal blocks of L
+  // The off-diagonal blocks of L an exact factor of r would have: its ordering and symbolic
+  // analysis only, no arithmetic.
+  static std::size_t exact_factor_blocks(const ResistanceMatrix& r);
   // The 6x6 updates L_im D_m L_km^T the last compute made.
   std::size_t updates() const { return updates_; }
   // What the last compute cost, in preconditioned CG iterations (an apply and a product with R,

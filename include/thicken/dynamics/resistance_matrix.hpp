@@ -35,6 +35,10 @@ class ResistanceMatrix {
   void multiply(const Eigen::VectorXd& x, Eigen::VectorXd& y) const;
   // The lower triangle as a compressed-column sparse matrix (for direct factorisations).
   void lower_triangle(Eigen::SparseMatrix<double>& out) const;
+  // The same diagonal with only the off-diagonal blocks whose coupling max|B_ij| /
+  // sqrt(max|D_i| max|D_j|) is at least `threshold`: still symmetric positive definite (each pair's
+  // resistance is, and so is its diagonal part alone), and much sparser.
+  void sparsified(const ResistanceMatrix& r, double threshold);
   // Number of stored non-zeros of the full symmetric matrix.
   std::size_t non_zeros() const { return 36 * (diagonal_.size() + 2 * off_diagonal_.size()); }
 

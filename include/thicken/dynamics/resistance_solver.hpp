@@ -30,6 +30,12 @@ enum class CgPreconditioner { block_jacobi, lagged_ldlt };
 //   cg             CG to cg_probe_tolerance from the factor's answer
 enum class ProbeSolve { cg, lagged_factor };
 
+// Above this fill (the exact factor's off-diagonal blocks per off-diagonal block of R) the lagged
+// factor drops weak couplings (ForceBalanceSettings::factor_drop_coupling): the paper's mixtures
+// fill 2.2x (N = 500, where the exact factor is faster) and 3.0x (N = 2000, where dropping is
+// 1.1-1.2x faster), one species at N = 2000 32x.
+inline constexpr double kSparseFactorFill = 2.5;
+
 struct ForceBalanceSettings {
   LinearSolverKind solver = LinearSolverKind::cg;  // fastest measured (docs/performance.md)
   // Relative residual |R x - b| / |b| at which CG stops, in (0, 1). Scene files default it to
@@ -43,6 +49,12 @@ struct ForceBalanceSettings {
   int cg_max_iterations = 10000;                                       // >= 1
   CgPreconditioner cg_preconditioner = CgPreconditioner::lagged_ldlt;  // 1.7x (performance.md)
   int cg_refresh_iterations = 10;  // lagged_ldlt: refactorise after a main solve took more, >= 1
+  // lagged_ldlt: where the exact factor fills R's pattern more than kSparseFactorFill times (the
+  // dense pair graphs of one species), factorise instead R without the pairs coupled more weakly
+  // than this (max|R_ij| / sqrt(max|R_ii| max|R_jj|)): 2-3x faster on one-species N = 2000
+  // scenes, where CG makes up the dropped couplings (docs/performance.md, session 10). In [0, 1);
+  // 0: always the exact factor.
+  double factor_drop_coupling = 0.03;
   // CVODE's Jacobian probes around a state y keep y's resistance (R_FU, R_FE and the stresslet
   // parts) and solve only for the change of the contact and spring forces: J v then lacks the
   // derivative of R along v, a small term beside the contacts' stiffness, and a probe costs one

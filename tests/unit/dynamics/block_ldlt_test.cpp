@@ -52,6 +52,7 @@ Configuration moved(Configuration c, double amplitude, unsigned seed) {
 TEST(BlockLdlt, AsLaggedPreconditionerItIsReusedWhileItWorksAndRefreshedWhenItDoesNot) {
   const Configuration c = dense_configuration(150, 0.5, 5);
   ForceBalanceSettings s;
+  s.factor_drop_coupling = 0.0;  // the exact factor (dropping: ResistanceSolver tests)
   s.cg_preconditioner = CgPreconditioner::lagged_ldlt;
   s.cg_refresh_iterations = 10;
   auto solver = make_resistance_solver(s);
@@ -95,6 +96,7 @@ TEST(BlockLdlt, AsLaggedPreconditionerItIsReusedWhileItWorksAndRefreshedWhenItDo
 TEST(BlockLdlt, AsLaggedPreconditionerItIsRefreshedOnceItsStalenessHasCostTwoFactorisations) {
   const Configuration c = dense_configuration(150, 0.5, 5);
   ForceBalanceSettings s;
+  s.factor_drop_coupling = 0.0;  // the exact factor (dropping: ResistanceSolver tests)
   s.cg_preconditioner = CgPreconditioner::lagged_ldlt;
   s.cg_refresh_iterations = 1000;  // the iteration cap out of the way
   auto solver = make_resistance_solver(s);

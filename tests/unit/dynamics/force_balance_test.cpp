@@ -6,6 +6,7 @@
 
 #include "support/resistance_fixture.hpp"
 #include "thicken/core/units.hpp"
+#include "thicken/dynamics/block_ldlt.hpp"
 #include "thicken/dynamics/contributions.hpp"
 #include "thicken/dynamics/resistance_matrix.hpp"
 #include "thicken/dynamics/resistance_solver.hpp"
@@ -34,6 +35,51 @@ TEST(ForceBalance, ResistanceIsSymmetricPositiveDefiniteOnDenseConfigurations) {
         lower.selfadjointView<Eigen::Lower>() * Eigen::MatrixXd::Identity(d.rows(), d.cols()));
     EXPECT_LT((from_sparse - d).norm(), 1e-12 * d.norm());
   }
+}
+
+// The lagged factor of a dense pair graph drops the weakly coupled pairs
+// (ForceBalanceSettings::factor_drop_coupling): what is left keeps R's diagonal and every strong
+// block, is still positive definite, and as CG's preconditioner still reaches the tolerance.
+TEST(ForceBalance, TheLaggedFactorDropsWeakCouplingsWhereTheExactOneWouldFillMost) {
+  const Configuration c = dense_configuration(150, 0.5, 5);
+  const ResistanceMatrix m = assemble(c, 0.2);
+  const double threshold = ForceBalanceSettings{}.factor_drop_coupling;
+  ResistanceMatrix sparse;
+  sparse.sparsified(m, threshold);
+  ASSERT_EQ(sparse.particles(), m.particles());
+  for (std::size_t p = 0; p < m.particles(); ++p) EXPECT_EQ(sparse.diagonal()[p], m.diagonal()[p]);
+  auto coupling = [&](const ResistanceMatrix::OffDiagonal& b) {
+    return b.block.cwiseAbs().maxCoeff() / std::sqrt(m.diagonal()[b.i].cwiseAbs().maxCoeff() *
+                                                     m.diagonal()[b.j].cwiseAbs().maxCoeff());
+  };
+  std::size_t strong = 0;
+  for (const auto& b : m.off_diagonal()) strong += coupling(b) >= threshold ? 1 : 0;
+  EXPECT_EQ(sparse.off_diagonal().size(), strong);
+  for (const auto& b : sparse.off_diagonal()) EXPECT_GE(coupling(b), threshold);
+  EXPECT_LT(strong, m.off_diagonal().size());  // some are dropped
+  EXPECT_GT(strong, 0u);
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(dense(sparse));
+  EXPECT_GT(eig.eigenvalues().minCoeff(), 0.0);
+
+  // This graph's exact factor fills more than kSparseFactorFill times: the solver drops.
+  ASSERT_GT(static_cast<double>(BlockLdlt::exact_factor_blocks(m)),
+            kSparseFactorFill * static_cast<double>(m.off_diagonal().size()));
+  const Eigen::MatrixXd d = dense(m);
+  const Eigen::VectorXd b = Eigen::VectorXd::Random(d.rows());
+  const Eigen::VectorXd reference = d.llt().solve(b);
+  std::size_t factor_non_zeros[2] = {0, 0};
+  for (int dropping = 0; dropping < 2; ++dropping) {
+    ForceBalanceSettings s;
+    s.cg_tolerance = 1e-12;
+    if (dropping == 0) s.factor_drop_coupling = 0.0;
+    auto solver = make_resistance_solver(s);
+    solver->factorize(m);
+    Eigen::VectorXd x;
+    solver->solve(b, x);
+    EXPECT_LT((x - reference).norm(), 1e-9 * reference.norm()) << dropping;
+    factor_non_zeros[dropping] = solver->statistics().factor_non_zeros;
+  }
+  EXPECT_LT(factor_non_zeros[1], factor_non_zeros[0]);
 }
 
 TEST(ForceBalance, LinearSolversAgreeWithADenseSolve) {
@@ -110,6 +156,7 @@ TEST(ForceBalance, ProbeChangesAreOneApplicationOfTheLaggedFactor) {
     ForceBalanceSettings s;
     s.cg_tolerance = s.cg_probe_tolerance = 1e-10;
     s.probe_solve = kind;
+    s.factor_drop_coupling = 0.0;  // one application of the exact factor
     auto solver = make_resistance_solver(s);
     Eigen::VectorXd x, probe;
     solver->factorize(older);  // the factor
@@ -143,7 +190,11 @@ Scene lubricated_scene(const Control& control) {
 TEST(ForceBalance, StressControlHitsTheTargetAndRateControlAtThatRateAgrees) {
   const Configuration c = dense_configuration(120, 0.5, 7);
   const double target = 2.5;  // sigma_xz / sigma0
-  SuspensionDynamics stress(c, lubricated_scene(StressControl{target}), NeighbourSettings{0.5});
+  // The exact lagged factor, so that a fresh solver's first solve is exact to round-off.
+  ForceBalanceSettings exact;
+  exact.factor_drop_coupling = 0.0;
+  SuspensionDynamics stress(c, lubricated_scene(StressControl{target}), NeighbourSettings{0.5},
+                            exact);
   IntegratorSettings settings;
   settings.rtol = 1e-6;
   CvodeIntegrator integrator(stress, settings, 0.0, stress.initial_state());
@@ -156,7 +207,7 @@ TEST(ForceBalance, StressControlHitsTheTargetAndRateControlAtThatRateAgrees) {
     // The same configuration under rate control at the rate stress control chose.
     Configuration same = stress.configuration(t, y);
     SuspensionDynamics rate(same, lubricated_scene(RateControl{o.shear_rate}),
-                            NeighbourSettings{0.5});
+                            NeighbourSettings{0.5}, exact);
     const Observation r = rate.observe(t, rate.initial_state());
     EXPECT_NEAR(r.total_stress(0, 2), target, 1e-8 * target);
     for (std::size_t k = 0; k < o.stress_parts.size(); ++k)
@@ -185,6 +236,7 @@ double frozen_jv_deviation(double overlap_scale, const Control& control, bool ch
     // Solves far below the difference quotient's resolution: sigma |J v| against tol |U|.
     ForceBalanceSettings frozen_settings;
     frozen_settings.cg_tolerance = frozen_settings.cg_probe_tolerance = 1e-14;
+    frozen_settings.factor_drop_coupling = 0.0;  // an exact factor: probes exact at zero change
     ForceBalanceSettings full_settings = frozen_settings;
     full_settings.freeze_probe_resistance = false;
     SuspensionDynamics frozen(c, scene, NeighbourSettings{0.5}, frozen_settings);
