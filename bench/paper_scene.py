@@ -91,6 +91,19 @@ def run_case(thicken, text, workdir):
     return summary
 
 
+def file_composition(path):
+    """N and xi (the small spheres' share of the particle volume) of an extended-XYZ file, whose
+    first column is the species: 1 large, 2 small."""
+    with open(path) as f:
+        n = int(f.readline())
+        f.readline()
+        rows = [line.split() for _, line in zip(range(n), f)]
+    volume = {1: 0.0, 2: 0.0}
+    for row in rows:
+        volume[int(row[0])] += float(row[-1]) ** 3
+    return n, volume[2] / (volume[1] + volume[2])
+
+
 def warmed_configuration(thicken, n, xi, strain, keep):
     """A generated configuration sheared by `strain` at sigma/sigma0 = 1: its final.xyz."""
     work = tempfile.mkdtemp(prefix=f"thicken_warmup_n{n}_", dir=keep)
@@ -125,10 +138,9 @@ def main():
     for n in a.n:
         for xi in a.xi:
             start = a.start or (None if a.warmup_all else stored_configuration(n, xi))
-            shown_n = n
-            if a.start:  # its particles fix N: the count on its first line
-                with open(a.start) as f:
-                    shown_n = int(f.readline())
+            shown_n, shown_xi = n, xi
+            if a.start:  # its particles fix N and xi
+                shown_n, shown_xi = file_composition(a.start)
             if start is None and a.warmup > 0:
                 start = warmed_configuration(a.thicken, n, xi, a.warmup, a.keep)
             for stress in a.stress:
@@ -148,7 +160,7 @@ def main():
                     parts = " ".join(f"{k[:6]} {100 * split[k] / last['wall_seconds']:.0f}"
                                      for k in SPLIT if k in split)
                     f = last.get("f", {}).get("mean")
-                    print(f"{shown_n:<5d} {xi:<5g} {stress:<6g} {name:7s} "
+                    print(f"{shown_n:<5d} {shown_xi:<5.3g} {stress:<6g} {name:7s} "
                           f"{statistics.median(cpus) / strain:12.1f}  {wall / strain:13.1f}  "
                           f"{last['solver']['rhs_evals'] / strain:10.0f}  "
                           f"{last['solver']['steps'] / strain:12.0f}  "
