@@ -14,6 +14,12 @@ option(THICKEN_BUILD_BENCH "Build the benchmarks in bench/" ON)
 option(THICKEN_WERROR "Treat warnings in the project's own code as errors" ON)
 option(THICKEN_SANITIZE "Build everything with AddressSanitizer and UBSan (scripts/sanitize.sh)" OFF)
 option(THICKEN_FUZZ "Build the libFuzzer targets in fuzz/ (clang only, scripts/fuzz.sh)" OFF)
+# The 6x6 kernels use this processor's widest vectors and FMA: 1.1-1.15x on the paper's scene
+# (docs/performance.md, session 11). OFF for a binary that runs on any x86-64.
+option(THICKEN_NATIVE "Compile for the building machine's processor (-march=native)" ON)
+if(THICKEN_NATIVE)
+  add_compile_options(-march=native)
+endif()
 
 # Instrumented builds (docs/reliability.md). Every target is instrumented, so the CLI tests run
 # the sanitized `thicken`; -fno-sanitize-recover makes undefined behaviour fail the test (g++'s
@@ -64,6 +70,11 @@ target_compile_options(thicken_warnings INTERFACE -Wall -Wextra -Wpedantic -Wsha
                                                   -Wno-sign-conversion)
 if(THICKEN_WERROR)
   target_compile_options(thicken_warnings INTERFACE -Werror)
+endif()
+# g++ 12 warns of uninitialised variables inside its own AVX-512 intrinsics (the `__Y = __Y`
+# idiom) wherever Eigen's AVX-512 kernels are inlined into our code.
+if(THICKEN_NATIVE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  target_compile_options(thicken_warnings INTERFACE -Wno-uninitialized -Wno-maybe-uninitialized)
 endif()
 
 add_subdirectory(src)

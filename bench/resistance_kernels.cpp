@@ -44,6 +44,18 @@ void solve_one(benchmark::State& state) {
   }
 }
 
+void solve_one_single(benchmark::State& state) {
+  const auto& r = matrix(static_cast<int>(state.range(0)));
+  thicken::BlockLdlt f;
+  f.compute(r);
+  const Eigen::VectorXd x = Eigen::VectorXd::Random(static_cast<Eigen::Index>(r.dimension()));
+  Eigen::VectorXd z;
+  for (auto _ : state) {
+    f.apply_single(x, z);
+    benchmark::DoNotOptimize(z.data());
+  }
+}
+
 void multiply(benchmark::State& state) {
   const auto& r = matrix(static_cast<int>(state.range(0)));
   const Eigen::VectorXd x = Eigen::VectorXd::Random(static_cast<Eigen::Index>(r.dimension()));
@@ -56,6 +68,7 @@ void multiply(benchmark::State& state) {
 
 BENCHMARK(factorise)->Arg(500)->Arg(2000)->Unit(benchmark::kMillisecond);
 BENCHMARK(solve_one)->Arg(500)->Arg(2000)->Unit(benchmark::kMicrosecond);
+BENCHMARK(solve_one_single)->Arg(500)->Arg(2000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(multiply)->Arg(500)->Arg(2000)->Unit(benchmark::kMicrosecond);
 
 }  // namespace

@@ -125,6 +125,10 @@ void BlockLdlt::compute(const ResistanceMatrix& r) {
     d_[i] = d;
     d_inverse_[i] = llt.solve(Mat6::Identity());
   }
+  l_single_.resize(l_.size());
+  for (std::size_t p = 0; p < l_.size(); ++p) l_single_[p] = l_[p].cast<float>();
+  d_inverse_single_.resize(n_);
+  for (std::size_t p = 0; p < n_; ++p) d_inverse_single_[p] = d_inverse_[p].cast<float>();
 }
 
 double BlockLdlt::cost_in_iterations(std::size_t matrix_blocks) const {
@@ -157,6 +161,32 @@ void BlockLdlt::apply(const Eigen::VectorXd& x, Eigen::VectorXd& z) const {
   }
   z.resize(x.size());
   for (std::size_t k = 0; k < n_; ++k) z.segment<6>(6 * old_of_new_[k]) = work_.segment<6>(6 * k);
+}
+
+void BlockLdlt::apply_single(const Eigen::VectorXd& x, Eigen::VectorXd& z) const {
+  using Vec6f = Eigen::Matrix<float, 6, 1>;
+  auto& w = work_single_;
+  w.resize(x.size());
+  for (std::size_t k = 0; k < n_; ++k)
+    w.segment<6>(6 * k) = x.segment<6>(6 * old_of_new_[k]).cast<float>();
+  for (std::size_t i = 0; i < n_; ++i) {
+    Vec6f acc = w.segment<6>(6 * i);
+    for (std::size_t p = row_begin_[i]; p < row_begin_[i + 1]; ++p)
+      acc.noalias() -= l_single_[p] * w.segment<6>(6 * column_[p]);
+    w.segment<6>(6 * i) = acc;
+  }
+  for (std::size_t i = 0; i < n_; ++i) {
+    const Vec6f y = w.segment<6>(6 * i);
+    w.segment<6>(6 * i).noalias() = d_inverse_single_[i] * y;
+  }
+  for (std::size_t i = n_; i-- > 0;) {
+    const Vec6f zi = w.segment<6>(6 * i);
+    for (std::size_t p = row_begin_[i]; p < row_begin_[i + 1]; ++p)
+      w.segment<6>(6 * column_[p]).noalias() -= l_single_[p].transpose() * zi;
+  }
+  z.resize(x.size());
+  for (std::size_t k = 0; k < n_; ++k)
+    z.segment<6>(6 * old_of_new_[k]) = w.segment<6>(6 * k).cast<double>();
 }
 
 }  // namespace thicken

@@ -95,7 +95,11 @@ class ConjugateGradient final : public ResistanceSolver {
   // iteration cap alone at N = 2000 and as fast as 1 or 4 at N = 500 (docs/performance.md).
   static constexpr double kStaleFactorisations = 2.0;
   explicit ConjugateGradient(const ForceBalanceSettings& s)
-      : settings_(s), lagged_(s.cg_preconditioner == CgPreconditioner::lagged_ldlt) {}
+      : settings_(s),
+        lagged_(s.cg_preconditioner == CgPreconditioner::lagged_ldlt),
+        single_(s.factor_precision == FactorPrecision::single ||
+                (s.factor_precision == FactorPrecision::automatic &&
+                 s.cg_tolerance >= kSingleFactorTolerance)) {}
   std::string_view name() const override { return "cg"; }
 
   void factorize(const ResistanceMatrix& r) override {
@@ -256,7 +260,7 @@ class ConjugateGradient final : public ResistanceSolver {
     }
   }
   void precondition(const Eigen::VectorXd& r, Eigen::VectorXd& z) const {
-    if (lagged_) return factor_.apply(r, z);
+    if (lagged_) return single_ ? factor_.apply_single(r, z) : factor_.apply(r, z);
     z.resize(r.size());
     for (std::size_t p = 0; p < inverse_diagonal_.size(); ++p)
       z.segment<6>(6 * p).noalias() = inverse_diagonal_[p] * r.segment<6>(6 * p);
@@ -264,6 +268,7 @@ class ConjugateGradient final : public ResistanceSolver {
 
   ForceBalanceSettings settings_;
   bool lagged_;
+  bool single_;  // the factor applied in single precision (FactorPrecision)
   BlockLdlt factor_;
   int last_main_iterations_ = 0;
   ResistanceMatrix sparse_;  // R without its weak couplings, factorised instead of R
@@ -298,6 +303,18 @@ std::string_view cg_preconditioner_name(CgPreconditioner kind) {
 
 std::string_view probe_solve_name(ProbeSolve kind) {
   return kind == ProbeSolve::lagged_factor ? "lagged_factor" : "cg";
+}
+
+std::string_view factor_precision_name(FactorPrecision kind) {
+  switch (kind) {
+    case FactorPrecision::single:
+      return "single";
+    case FactorPrecision::double_:
+      return "double";
+    case FactorPrecision::automatic:
+      break;
+  }
+  return "automatic";
 }
 
 std::unique_ptr<ResistanceSolver> make_resistance_solver(const ForceBalanceSettings& settings) {

@@ -381,6 +381,12 @@ constexpr std::array<std::pair<std::string_view, ProbeSolve>, 2> probe_solve_nam
     {"cg", ProbeSolve::cg},
 }};
 
+constexpr std::array<std::pair<std::string_view, FactorPrecision>, 3> factor_precision_names = {{
+    {"automatic", FactorPrecision::automatic},
+    {"single", FactorPrecision::single},
+    {"double", FactorPrecision::double_},
+}};
+
 constexpr std::array<std::pair<std::string_view, IntegrationMethod>, 4> method_names = {{
     {"bdf", IntegrationMethod::bdf},
     {"adams", IntegrationMethod::adams},
@@ -566,10 +572,10 @@ IntegratorSettings parse_integrator(const TableReader& top) {
 }
 
 ForceBalanceSettings parse_force_balance(const TableReader& top) {
-  const auto t = top.table(
-      "force_balance",
-      {"solver", "cg_tolerance", "cg_probe_tolerance", "cg_max_iterations", "cg_preconditioner",
-       "cg_refresh_iterations", "freeze_probe_resistance", "probe_solve", "factor_drop_coupling"});
+  const auto t = top.table("force_balance",
+                           {"solver", "cg_tolerance", "cg_probe_tolerance", "cg_max_iterations",
+                            "cg_preconditioner", "cg_refresh_iterations", "freeze_probe_resistance",
+                            "probe_solve", "factor_drop_coupling", "factor_precision"});
   ForceBalanceSettings s;
   s.cg_tolerance = s.cg_probe_tolerance = 0.0;  // not given: parse_scene derives them from rtol
   if (!t) return s;
@@ -586,6 +592,8 @@ ForceBalanceSettings parse_force_balance(const TableReader& top) {
   s.probe_solve = get_choice(*t, "probe_solve", probe_solve_names, s.probe_solve);
   s.factor_drop_coupling =
       t->get<double>("factor_drop_coupling", number(closed_open(0.0, 1.0)), s.factor_drop_coupling);
+  s.factor_precision =
+      get_choice(*t, "factor_precision", factor_precision_names, s.factor_precision);
   return s;
 }
 
@@ -758,7 +766,9 @@ nlohmann::json to_json(const RunSetup& setup) {
         {"cg_refresh_iterations", setup.force_balance.cg_refresh_iterations},
         {"freeze_probe_resistance", setup.force_balance.freeze_probe_resistance},
         {"probe_solve", std::string(probe_solve_name(setup.force_balance.probe_solve))},
-        {"factor_drop_coupling", setup.force_balance.factor_drop_coupling}}},
+        {"factor_drop_coupling", setup.force_balance.factor_drop_coupling},
+        {"factor_precision",
+         std::string(factor_precision_name(setup.force_balance.factor_precision))}}},
       {"run",
        {{"strain", setup.strain},
         {"output_interval", setup.output.interval},

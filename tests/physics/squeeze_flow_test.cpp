@@ -45,7 +45,9 @@ TEST(SqueezeFlow, GapFollowsTheClosedFormOverDecades) {
   terms.push_back(std::make_unique<ConstantSqueeze>(force, 1.0));
   SuspensionDynamics system(c, RateControl{0.0}, std::move(terms), NeighbourSettings{0.5});
   IntegratorSettings settings;
-  settings.rtol = 1e-10;
+  // At 1e-10 the gap's error at 1e-5 was 1.0-1.6e-4 of it, depending on the rounding of the
+  // build (-march); at 1e-11 it is 9e-6.
+  settings.rtol = 1e-11;
   settings.atol = 1e-14;
   CvodeIntegrator integrator(system, settings, 0.0, system.initial_state());
 

@@ -21,6 +21,10 @@ class BlockLdlt {
   void compute(const ResistanceMatrix& r);
   // z = (L D L^T)^-1 x in the original particle order. z must not alias x.
   void apply(const Eigen::VectorXd& x, Eigen::VectorXd& z) const;
+  // The same with the factor rounded to single precision and the substitutions done in single:
+  // about 1e-7 relative error, half the memory traffic of apply and twice its SIMD width. For a
+  // preconditioner, whose own error (the factor's age) is orders of magnitude larger.
+  void apply_single(const Eigen::VectorXd& x, Eigen::VectorXd& z) const;
   std::size_t particles() const { return n_; }
   std::size_t factor_blocks() const { return column_.size(); }  // off-diagonal blocks of L
   // The off-diagonal blocks of L an exact factor of r would have: its ordering and symbolic
@@ -43,7 +47,10 @@ class BlockLdlt {
   std::vector<std::uint32_t> column_;   // increasing within a row, all < i
   std::vector<Mat6> l_;                 // L's blocks (R's blocks while factorising)
   std::vector<Mat6> d_, d_inverse_;     // pivot blocks and their inverses
+  using Mat6f = Eigen::Matrix<float, 6, 6>;
+  std::vector<Mat6f> l_single_, d_inverse_single_;  // the same, rounded for apply_single
   mutable Eigen::VectorXd work_;
+  mutable Eigen::VectorXf work_single_;
 };
 
 }  // namespace thicken

@@ -30,6 +30,18 @@ enum class CgPreconditioner { block_jacobi, lagged_ldlt };
 //   cg             CG to cg_probe_tolerance from the factor's answer
 enum class ProbeSolve { cg, lagged_factor };
 
+// The arithmetic of the lagged factor's applications (as CG's preconditioner and as the probes'
+// lagged_factor solve); the factorisation itself is always in double:
+//   single  the factor rounded to float: about 1e-7 relative error, far below its staleness at
+//           the scenes' CG tolerances, and half the memory traffic: 1.4x faster solves on one
+//           species at N = 2000, whose factor outgrows the caches (docs/performance.md, session
+//           11). Below a tolerance of about 1e-6 its rounding costs an iteration per solve, which
+//           the refresh rule counts as staleness.
+//   double  the factor as computed
+//   automatic  single where cg_tolerance >= kSingleFactorTolerance, else double
+enum class FactorPrecision { automatic, single, double_ };
+inline constexpr double kSingleFactorTolerance = 1e-6;
+
 // Above this fill (the exact factor's off-diagonal blocks per off-diagonal block of R) the lagged
 // factor drops weak couplings (ForceBalanceSettings::factor_drop_coupling): the paper's mixtures
 // fill 2.2x (N = 500, where the exact factor is faster) and 3.0x (N = 2000, where dropping is
@@ -62,6 +74,7 @@ struct ForceBalanceSettings {
   // false: probes evaluate the full right-hand side.
   bool freeze_probe_resistance = true;
   ProbeSolve probe_solve = ProbeSolve::lagged_factor;
+  FactorPrecision factor_precision = FactorPrecision::automatic;
 };
 
 struct ResistanceSolverStatistics {
@@ -120,5 +133,6 @@ std::unique_ptr<ResistanceSolver> make_resistance_solver(const ForceBalanceSetti
 std::string_view linear_solver_name(LinearSolverKind kind);
 std::string_view cg_preconditioner_name(CgPreconditioner kind);
 std::string_view probe_solve_name(ProbeSolve kind);
+std::string_view factor_precision_name(FactorPrecision kind);
 
 }  // namespace thicken

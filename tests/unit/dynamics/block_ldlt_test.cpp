@@ -33,6 +33,26 @@ TEST(BlockLdlt, SolvesExactlyOnDenseConfigurations) {
   }
 }
 
+// apply_single rounds the factor and the substitutions to float: the answer agrees with the
+// exact one to single precision (times the growth of the substitutions), and not better.
+TEST(BlockLdlt, InSinglePrecisionItSolvesToSinglePrecision) {
+  for (std::uint64_t seed : {1u, 2u, 3u}) {
+    const Configuration c = dense_configuration(150, 0.5, seed);
+    const ResistanceMatrix m = assemble(c, 0.31 * static_cast<double>(seed));
+    const Eigen::MatrixXd d = dense(m);
+    BlockLdlt f;
+    f.compute(m);
+    const Eigen::VectorXd b = Eigen::VectorXd::Random(d.rows());
+    Eigen::VectorXd x, x_single;
+    f.apply(b, x);
+    f.apply_single(b, x_single);
+    const double error = (x_single - x).norm() / x.norm();
+    EXPECT_LT(error, 1e-5) << "seed " << seed;
+    EXPECT_GT(error, 1e-10) << "seed " << seed << ": not rounded to single";
+    EXPECT_LT((d * x_single - b).norm(), 1e-5 * b.norm()) << "seed " << seed;
+  }
+}
+
 TEST(BlockLdlt, RefusesAMatrixThatIsNotPositiveDefinite) {
   ResistanceMatrix broken;
   std::vector<double> t(40, 1.0), r(40, 1.0);

@@ -140,6 +140,52 @@ TEST(ForceBalance, ProbeSolvesMeetTheirLooserToleranceAndLeaveTheMainSolvesAlone
   EXPECT_EQ(x, y);
 }
 
+// FactorPrecision: automatic applies the lagged factor in single precision where cg_tolerance
+// leaves room for its rounding (the scenes' 0.01 rtol), in double below kSingleFactorTolerance;
+// either way CG reaches its tolerance, and at 1e-5 the single factor costs no extra iteration.
+TEST(ForceBalance, TheLaggedFactorIsAppliedInSinglePrecisionWhereTheToleranceAllows) {
+  const Configuration c = dense_configuration(150, 0.5, 5);
+  Configuration moved = c;
+  for (auto& r : moved.particles.position) r += 2e-4 * Vec3::Random();
+  const ResistanceMatrix older = assemble(c, 0.2), current = assemble(moved, 0.2);
+  const Eigen::MatrixXd d_current = dense(current);
+  const Eigen::VectorXd b = Eigen::VectorXd::Random(d_current.rows());
+  const Eigen::VectorXd change = 1e-3 * Eigen::VectorXd::Random(d_current.rows());
+  struct Result {
+    Eigen::VectorXd x, probe;
+    long iterations;
+  };
+  auto run = [&](FactorPrecision precision, double tolerance) {
+    ForceBalanceSettings s;
+    s.cg_tolerance = s.cg_probe_tolerance = tolerance;
+    s.factor_precision = precision;
+    s.factor_drop_coupling = 0.0;
+    auto solver = make_resistance_solver(s);
+    Result r;
+    solver->factorize(older);
+    solver->solve(b, r.x);
+    solver->factorize(current);  // the older factor is kept
+    solver->solve(b, r.x);
+    EXPECT_LE((d_current * r.x - b).norm(), tolerance * b.norm());
+    solver->solve_probe_change(change, r.probe, 2, b.norm());
+    r.iterations = solver->statistics().cg_iterations;
+    return r;
+  };
+  const Result automatic = run(FactorPrecision::automatic, 1e-5);
+  const Result single = run(FactorPrecision::single, 1e-5);
+  const Result exact = run(FactorPrecision::double_, 1e-5);
+  EXPECT_EQ(automatic.probe, single.probe);
+  const double rounding = (single.probe - exact.probe).norm() / exact.probe.norm();
+  EXPECT_LT(rounding, 1e-5);
+  EXPECT_GT(rounding, 1e-10) << "the probe was not solved in single precision";
+  EXPECT_EQ(single.iterations, exact.iterations);
+  // Below kSingleFactorTolerance automatic is double.
+  const Result tight = run(FactorPrecision::automatic, 1e-8);
+  const Result tight_double = run(FactorPrecision::double_, 1e-8);
+  EXPECT_EQ(tight.probe, tight_double.probe);
+  EXPECT_EQ(tight.x, tight_double.x);
+}
+
 // A frozen probe's change of forcing (ProbeSolve): with lagged_factor, one application of the
 // lagged LDL^T, so the answer is that of the factor's own (older) matrix and costs no CG
 // iteration; with cg, CG to cg_probe_tolerance on the current matrix.
