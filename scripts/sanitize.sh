@@ -3,7 +3,10 @@
 # (THICKEN_SANITIZE=ON, g++) into ${BUILD_DIR:-build-asan} and runs ctest there; the CLI tests
 # run the sanitized `thicken`. A finding aborts its test, so any exits non-zero
 # (docs/reliability.md). Debug at -O1 with line tables only (-g1): assert() stays on, the stacks
-# name lines, and it builds in under half the time of -O2 -g with the tests no slower.
+# name lines, and it builds in under half the time of -O2 -g with the tests no slower. Portable
+# code (THICKEN_NATIVE=OFF): the suite then runs on both instruction sets (scripts/test.sh builds
+# native), and g++'s uninitialised-variable warnings, off in native builds (CMakeLists.txt), stay
+# on and fatal here.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh
@@ -13,7 +16,8 @@ command -v ninja >/dev/null && generator=(-G Ninja)
 start=$SECONDS
 if [[ ! -f "$build_dir/CMakeCache.txt" ]]; then
   cmake -S . -B "$build_dir" "${generator[@]}" -DCMAKE_BUILD_TYPE=Debug \
-    -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g1" -DTHICKEN_SANITIZE=ON -DTHICKEN_BUILD_BENCH=OFF ${CMAKE_ARGS:-}
+    -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g1" -DTHICKEN_SANITIZE=ON -DTHICKEN_BUILD_BENCH=OFF \
+    -DTHICKEN_NATIVE=OFF ${CMAKE_ARGS:-}
 fi
 nice -n 10 cmake --build "$build_dir" -j "$(nproc)"
 built=$SECONDS
