@@ -32,28 +32,24 @@ void factorise(benchmark::State& state) {
   state.counters["model iterations"] = f.cost_in_iterations(r.off_diagonal().size());
 }
 
-void solve_one(benchmark::State& state) {
+// One application of the factor, in double (apply) or single precision (apply_single).
+template <void (thicken::BlockLdlt::*apply)(const Eigen::VectorXd&, Eigen::VectorXd&) const>
+void solve(benchmark::State& state) {
   const auto& r = matrix(static_cast<int>(state.range(0)));
   thicken::BlockLdlt f;
   f.compute(r);
   const Eigen::VectorXd x = Eigen::VectorXd::Random(static_cast<Eigen::Index>(r.dimension()));
   Eigen::VectorXd z;
   for (auto _ : state) {
-    f.apply(x, z);
+    (f.*apply)(x, z);
     benchmark::DoNotOptimize(z.data());
   }
 }
-
+void solve_one(benchmark::State& state) {
+  solve<&thicken::BlockLdlt::apply>(state);
+}
 void solve_one_single(benchmark::State& state) {
-  const auto& r = matrix(static_cast<int>(state.range(0)));
-  thicken::BlockLdlt f;
-  f.compute(r);
-  const Eigen::VectorXd x = Eigen::VectorXd::Random(static_cast<Eigen::Index>(r.dimension()));
-  Eigen::VectorXd z;
-  for (auto _ : state) {
-    f.apply_single(x, z);
-    benchmark::DoNotOptimize(z.data());
-  }
+  solve<&thicken::BlockLdlt::apply_single>(state);
 }
 
 void multiply(benchmark::State& state) {

@@ -140,53 +140,52 @@ double BlockLdlt::cost_in_iterations(std::size_t matrix_blocks) const {
   return compute / iteration;
 }
 
+namespace {
+
+// (L D L^T)^-1 in place on w, in the arithmetic of Scalar: L y = w, then y <- D^-1 y, then
+// L^T z = y (row i is final once the later rows have scattered into it).
+template <typename Scalar>
+void substitute(const std::vector<std::size_t>& row_begin, const std::vector<std::uint32_t>& column,
+                const std::vector<Eigen::Matrix<Scalar, 6, 6>>& l,
+                const std::vector<Eigen::Matrix<Scalar, 6, 6>>& d_inverse,
+                Eigen::Matrix<Scalar, Eigen::Dynamic, 1>& w) {
+  using Vec = Eigen::Matrix<Scalar, 6, 1>;
+  const std::size_t n = d_inverse.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    Vec acc = w.template segment<6>(6 * i);
+    for (std::size_t p = row_begin[i]; p < row_begin[i + 1]; ++p)
+      acc.noalias() -= l[p] * w.template segment<6>(6 * column[p]);
+    w.template segment<6>(6 * i) = acc;
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec y = w.template segment<6>(6 * i);
+    w.template segment<6>(6 * i).noalias() = d_inverse[i] * y;
+  }
+  for (std::size_t i = n; i-- > 0;) {
+    const Vec zi = w.template segment<6>(6 * i);
+    for (std::size_t p = row_begin[i]; p < row_begin[i + 1]; ++p)
+      w.template segment<6>(6 * column[p]).noalias() -= l[p].transpose() * zi;
+  }
+}
+
+}  // namespace
+
 void BlockLdlt::apply(const Eigen::VectorXd& x, Eigen::VectorXd& z) const {
   work_.resize(x.size());
   for (std::size_t k = 0; k < n_; ++k) work_.segment<6>(6 * k) = x.segment<6>(6 * old_of_new_[k]);
-  // L y = x, then y <- D^-1 y, then L^T z = y (row i is final once later rows scattered into it).
-  for (std::size_t i = 0; i < n_; ++i) {
-    Vec6 acc = work_.segment<6>(6 * i);
-    for (std::size_t p = row_begin_[i]; p < row_begin_[i + 1]; ++p)
-      acc.noalias() -= l_[p] * work_.segment<6>(6 * column_[p]);
-    work_.segment<6>(6 * i) = acc;
-  }
-  for (std::size_t i = 0; i < n_; ++i) {
-    const Vec6 y = work_.segment<6>(6 * i);
-    work_.segment<6>(6 * i).noalias() = d_inverse_[i] * y;
-  }
-  for (std::size_t i = n_; i-- > 0;) {
-    const Vec6 zi = work_.segment<6>(6 * i);
-    for (std::size_t p = row_begin_[i]; p < row_begin_[i + 1]; ++p)
-      work_.segment<6>(6 * column_[p]).noalias() -= l_[p].transpose() * zi;
-  }
+  substitute(row_begin_, column_, l_, d_inverse_, work_);
   z.resize(x.size());
   for (std::size_t k = 0; k < n_; ++k) z.segment<6>(6 * old_of_new_[k]) = work_.segment<6>(6 * k);
 }
 
 void BlockLdlt::apply_single(const Eigen::VectorXd& x, Eigen::VectorXd& z) const {
-  using Vec6f = Eigen::Matrix<float, 6, 1>;
-  auto& w = work_single_;
-  w.resize(x.size());
+  work_single_.resize(x.size());
   for (std::size_t k = 0; k < n_; ++k)
-    w.segment<6>(6 * k) = x.segment<6>(6 * old_of_new_[k]).cast<float>();
-  for (std::size_t i = 0; i < n_; ++i) {
-    Vec6f acc = w.segment<6>(6 * i);
-    for (std::size_t p = row_begin_[i]; p < row_begin_[i + 1]; ++p)
-      acc.noalias() -= l_single_[p] * w.segment<6>(6 * column_[p]);
-    w.segment<6>(6 * i) = acc;
-  }
-  for (std::size_t i = 0; i < n_; ++i) {
-    const Vec6f y = w.segment<6>(6 * i);
-    w.segment<6>(6 * i).noalias() = d_inverse_single_[i] * y;
-  }
-  for (std::size_t i = n_; i-- > 0;) {
-    const Vec6f zi = w.segment<6>(6 * i);
-    for (std::size_t p = row_begin_[i]; p < row_begin_[i + 1]; ++p)
-      w.segment<6>(6 * column_[p]).noalias() -= l_single_[p].transpose() * zi;
-  }
+    work_single_.segment<6>(6 * k) = x.segment<6>(6 * old_of_new_[k]).cast<float>();
+  substitute(row_begin_, column_, l_single_, d_inverse_single_, work_single_);
   z.resize(x.size());
   for (std::size_t k = 0; k < n_; ++k)
-    z.segment<6>(6 * old_of_new_[k]) = w.segment<6>(6 * k).cast<double>();
+    z.segment<6>(6 * old_of_new_[k]) = work_single_.segment<6>(6 * k).cast<double>();
 }
 
 }  // namespace thicken
