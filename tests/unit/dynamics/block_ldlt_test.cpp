@@ -1,4 +1,5 @@
-// The block LDL^T of R_FU (dynamics/block_ldlt): an exact solve on dense random configurations,
+// The block LDL^T of R_FU (dynamics/block_ldlt): an exact solve on dense random configurations
+// (and one to single precision by apply_single),
 // a clear refusal of a matrix that is not positive definite, and, as CG's lagged preconditioner,
 // exact in no iterations when fresh, a few when the configuration has drifted, and refactorised
 // once a solve needs more than cg_refresh_iterations or its staleness has cost two
@@ -17,7 +18,7 @@
 namespace thicken {
 namespace {
 
-TEST(BlockLdlt, SolvesExactlyOnDenseConfigurations) {
+TEST(BlockLdlt, SolvesExactlyOnDenseConfigurationsAndToSinglePrecisionInSingle) {
   for (std::uint64_t seed : {1u, 2u, 3u}) {
     const Configuration c = dense_configuration(150, 0.5, seed);
     const ResistanceMatrix m = assemble(c, 0.31 * static_cast<double>(seed));
@@ -27,28 +28,15 @@ TEST(BlockLdlt, SolvesExactlyOnDenseConfigurations) {
     // Fill-in: L has more blocks than R's lower triangle, or the factorisation was incomplete.
     EXPECT_GT(f.factor_blocks(), m.off_diagonal().size());
     const Eigen::VectorXd b = Eigen::VectorXd::Random(d.rows());
-    Eigen::VectorXd x;
-    f.apply(b, x);
-    EXPECT_LT((d * x - b).norm(), 1e-12 * b.norm()) << "seed " << seed;
-  }
-}
-
-// apply_single rounds the factor and the substitutions to float: the answer agrees with the
-// exact one to single precision (times the growth of the substitutions), and not better.
-TEST(BlockLdlt, InSinglePrecisionItSolvesToSinglePrecision) {
-  for (std::uint64_t seed : {1u, 2u, 3u}) {
-    const Configuration c = dense_configuration(150, 0.5, seed);
-    const ResistanceMatrix m = assemble(c, 0.31 * static_cast<double>(seed));
-    const Eigen::MatrixXd d = dense(m);
-    BlockLdlt f;
-    f.compute(m);
-    const Eigen::VectorXd b = Eigen::VectorXd::Random(d.rows());
     Eigen::VectorXd x, x_single;
     f.apply(b, x);
+    EXPECT_LT((d * x - b).norm(), 1e-12 * b.norm()) << "seed " << seed;
+    // apply_single rounds the factor and the substitutions to float: it agrees with the exact
+    // answer to single precision (times the substitutions' growth), and not better.
     f.apply_single(b, x_single);
-    const double error = (x_single - x).norm() / x.norm();
-    EXPECT_LT(error, 1e-5) << "seed " << seed;
-    EXPECT_GT(error, 1e-10) << "seed " << seed << ": not rounded to single";
+    const double rounding = (x_single - x).norm() / x.norm();
+    EXPECT_LT(rounding, 1e-5) << "seed " << seed;
+    EXPECT_GT(rounding, 1e-10) << "seed " << seed << ": not rounded to single";
     EXPECT_LT((d * x_single - b).norm(), 1e-5 * b.norm()) << "seed " << seed;
   }
 }
