@@ -1,9 +1,8 @@
 // The block LDL^T of R_FU (dynamics/block_ldlt): an exact solve on dense random configurations
-// (and one to single precision by apply_single),
-// a clear refusal of a matrix that is not positive definite, and, as CG's lagged preconditioner,
-// exact in no iterations when fresh, a few when the configuration has drifted, and refactorised
-// once a solve needs more than cg_refresh_iterations or its staleness has cost two
-// factorisations.
+// (and one to single precision by apply_single), a clear refusal of a matrix that is not
+// positive definite, and, as CG's lagged preconditioner, exact in no iterations when fresh, a few
+// when the configuration has drifted, and refactorised once a solve needs more than
+// cg_refresh_iterations or its staleness has cost two factorisations.
 #include "thicken/dynamics/block_ldlt.hpp"
 
 #include <gtest/gtest.h>
