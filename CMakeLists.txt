@@ -18,7 +18,15 @@ option(THICKEN_FUZZ "Build the libFuzzer targets in fuzz/ (clang only, scripts/f
 # (docs/performance.md, session 11). OFF for a binary that runs on any x86-64.
 option(THICKEN_NATIVE "Compile for the building machine's processor (-march=native)" ON)
 if(THICKEN_NATIVE)
-  add_compile_options(-march=native)
+  include(CheckCXXCompilerFlag)
+  check_cxx_compiler_flag(-march=native THICKEN_HAS_MARCH_NATIVE)
+  if(THICKEN_HAS_MARCH_NATIVE)
+    add_compile_options(-march=native)
+  else()
+    message(WARNING "THICKEN_NATIVE: ${CMAKE_CXX_COMPILER_ID} does not take -march=native here; "
+                    "building portable code")
+    set(THICKEN_NATIVE OFF)
+  endif()
 endif()
 
 # Instrumented builds (docs/reliability.md). Every target is instrumented, so the CLI tests run
