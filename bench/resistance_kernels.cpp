@@ -36,7 +36,7 @@ void factorise(benchmark::State& state) {
 template <void (thicken::BlockLdlt::*apply)(const Eigen::VectorXd&, Eigen::VectorXd&) const>
 void solve(benchmark::State& state) {
   const auto& r = matrix(static_cast<int>(state.range(0)));
-  thicken::BlockLdlt f;
+  thicken::BlockLdlt f(/*single_copy=*/true);
   f.compute(r);
   const Eigen::VectorXd x = Eigen::VectorXd::Random(static_cast<Eigen::Index>(r.dimension()));
   Eigen::VectorXd z;

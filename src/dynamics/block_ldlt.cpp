@@ -125,6 +125,7 @@ void BlockLdlt::compute(const ResistanceMatrix& r) {
     d_[i] = d;
     d_inverse_[i] = llt.solve(Mat6::Identity());
   }
+  if (!single_copy_) return;
   l_single_.resize(l_.size());
   for (std::size_t p = 0; p < l_.size(); ++p) l_single_[p] = l_[p].cast<float>();
   d_inverse_single_.resize(n_);
@@ -179,6 +180,7 @@ void BlockLdlt::apply(const Eigen::VectorXd& x, Eigen::VectorXd& z) const {
 }
 
 void BlockLdlt::apply_single(const Eigen::VectorXd& x, Eigen::VectorXd& z) const {
+  if (!single_copy_) throw Error("block LDL^T: apply_single on a factor made without single_copy");
   work_single_.resize(x.size());
   for (std::size_t k = 0; k < n_; ++k)
     work_single_.segment<6>(6 * k) = x.segment<6>(6 * old_of_new_[k]).cast<float>();

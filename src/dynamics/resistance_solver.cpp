@@ -99,7 +99,8 @@ class ConjugateGradient final : public ResistanceSolver {
         lagged_(s.cg_preconditioner == CgPreconditioner::lagged_ldlt),
         single_(s.factor_precision == FactorPrecision::single ||
                 (s.factor_precision == FactorPrecision::automatic &&
-                 s.cg_tolerance >= kSingleFactorTolerance)) {}
+                 s.cg_tolerance >= kSingleFactorTolerance)),
+        factor_(single_) {}
   std::string_view name() const override { return "cg"; }
 
   void factorize(const ResistanceMatrix& r) override {
@@ -167,7 +168,7 @@ class ConjugateGradient final : public ResistanceSolver {
   // The factor goes too: a resumed run refactorises at its first solve, and so must the original.
   void forget_history() override {
     last_.clear();
-    factor_ = BlockLdlt();
+    factor_ = BlockLdlt(single_);
     drop_decided_ = false;
   }
 

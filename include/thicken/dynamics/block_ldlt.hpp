@@ -16,6 +16,8 @@ namespace thicken {
 
 class BlockLdlt {
  public:
+  // single_copy: compute also keeps the factor rounded to float, for apply_single.
+  explicit BlockLdlt(bool single_copy = false) : single_copy_(single_copy) {}
   // Orders, analyses and factorises r. Throws Error if a pivot block is not positive definite
   // (R is symmetric positive definite, so only a broken matrix gets there).
   void compute(const ResistanceMatrix& r);
@@ -23,7 +25,8 @@ class BlockLdlt {
   void apply(const Eigen::VectorXd& x, Eigen::VectorXd& z) const;
   // The same with the factor rounded to single precision and the substitutions done in single:
   // about 1e-7 relative error, half the memory traffic of apply and twice its SIMD width. For a
-  // preconditioner, whose own error (the factor's age) is orders of magnitude larger.
+  // preconditioner, whose own error (the factor's age) is orders of magnitude larger. Needs a
+  // factor made with single_copy.
   void apply_single(const Eigen::VectorXd& x, Eigen::VectorXd& z) const;
   std::size_t particles() const { return n_; }
   std::size_t factor_blocks() const { return column_.size(); }  // off-diagonal blocks of L
@@ -40,6 +43,7 @@ class BlockLdlt {
  private:
   void analyse(const ResistanceMatrix& r);
 
+  bool single_copy_ = false;
   std::size_t n_ = 0;
   std::size_t updates_ = 0;
   std::vector<std::uint32_t> old_of_new_, new_of_old_;

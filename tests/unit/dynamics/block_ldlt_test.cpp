@@ -22,7 +22,7 @@ TEST(BlockLdlt, SolvesExactlyOnDenseConfigurationsAndToSinglePrecisionInSingle) 
     const Configuration c = dense_configuration(150, 0.5, seed);
     const ResistanceMatrix m = assemble(c, 0.31 * static_cast<double>(seed));
     const Eigen::MatrixXd d = dense(m);
-    BlockLdlt f;
+    BlockLdlt f(/*single_copy=*/true);
     f.compute(m);
     // Fill-in: L has more blocks than R's lower triangle, or the factorisation was incomplete.
     EXPECT_GT(f.factor_blocks(), m.off_diagonal().size());
@@ -38,6 +38,12 @@ TEST(BlockLdlt, SolvesExactlyOnDenseConfigurationsAndToSinglePrecisionInSingle) 
     EXPECT_GT(rounding, 1e-10) << "seed " << seed << ": not rounded to single";
     EXPECT_LT((d * x_single - b).norm(), 1e-5 * b.norm()) << "seed " << seed;
   }
+  // Without single_copy there is no float factor to apply.
+  const ResistanceMatrix m = assemble(dense_configuration(150, 0.5, 1), 0.31);
+  BlockLdlt plain;
+  plain.compute(m);
+  Eigen::VectorXd z;
+  EXPECT_THROW(plain.apply_single(Eigen::VectorXd::Ones(6 * 150), z), Error);
 }
 
 TEST(BlockLdlt, RefusesAMatrixThatIsNotPositiveDefinite) {
