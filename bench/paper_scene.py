@@ -72,9 +72,6 @@ def scene_text(n, xi, stress, strain, start, integrator=None):
     return "\n".join(out) + "\n"
 
 
-THREADS = ["--threads", "1"]  # one core per run, as #8 counts CPU seconds; --threads changes it
-
-
 def run_case(thicken, text, workdir):
     scene = os.path.join(workdir, "scene.toml")
     with open(scene, "w") as f:
@@ -83,7 +80,7 @@ def run_case(thicken, text, workdir):
     timing = os.path.join(workdir, "time.txt")
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
     subprocess.run(["/usr/bin/time", "-f", "%M", "-o", timing, thicken, "run", scene, "--out", out,
-                    "--force", "--quiet"] + THREADS, check=True, stdout=subprocess.DEVNULL,
+                    "--force", "--quiet"], check=True, stdout=subprocess.DEVNULL,
                    stderr=subprocess.DEVNULL)
     after = resource.getrusage(resource.RUSAGE_CHILDREN)
     with open(os.path.join(out, "summary.json")) as f:
@@ -124,16 +121,12 @@ def main():
     p.add_argument("--from", dest="start", help="starting configuration (extended XYZ)")
     p.add_argument("--baseline", action="store_true", help="also the Euler baseline")
     p.add_argument("--integrator", nargs="*", default=[], help="extra [integrator] KEY=VALUE")
-    p.add_argument("--threads", type=int, default=1,
-                   help="threads per run (default 1; 0: pass no --threads, for older binaries)")
     p.add_argument("--repeat", type=int, default=1)
     p.add_argument("--keep", help="keep the runs in this directory")
     p.add_argument("--warmup", type=float, default=0.0,
                    help="warm up generated configurations by this strain (no stored one)")
     p.add_argument("--warmup-all", action="store_true", help="--warmup even where one is stored")
     a = p.parse_args()
-    global THREADS
-    THREADS = ["--threads", str(a.threads)] if a.threads > 0 else []
     if not os.path.exists(a.thicken):
         sys.exit(f"paper_scene: no {a.thicken} (build first: scripts/build.sh)")
     extra = dict(kv.split("=", 1) for kv in a.integrator)

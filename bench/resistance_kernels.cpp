@@ -6,9 +6,7 @@
 #include <string>
 
 #include "support/resistance_fixture.hpp"
-#include "thicken/core/parallel.hpp"
 #include "thicken/dynamics/block_ldlt.hpp"
-#include "thicken/dynamics/block_rows.hpp"
 #include "thicken/io/configuration_file.hpp"
 
 namespace {
@@ -64,31 +62,10 @@ void multiply(benchmark::State& state) {
   }
 }
 
-// CG's product by block rows, on range(1) threads (core/parallel).
-void row_product(benchmark::State& state) {
-  const auto& r = matrix(static_cast<int>(state.range(0)));
-  thicken::BlockRows rows;
-  rows.build(r);
-  const Eigen::VectorXd x = Eigen::VectorXd::Random(static_cast<Eigen::Index>(r.dimension()));
-  Eigen::VectorXd y;
-  thicken::set_parallel_threads(static_cast<int>(state.range(1)));
-  for (auto _ : state) {
-    rows.multiply(x, y);
-    benchmark::DoNotOptimize(y.data());
-  }
-  thicken::set_parallel_threads(1);
-}
-
 BENCHMARK(factorise)->Arg(500)->Arg(2000)->Unit(benchmark::kMillisecond);
 BENCHMARK(solve_one)->Arg(500)->Arg(2000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(solve_one_single)->Arg(500)->Arg(2000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(multiply)->Arg(500)->Arg(2000)->Unit(benchmark::kMicrosecond);
-BENCHMARK(row_product)
-    ->Args({500, 1})
-    ->Args({500, 2})
-    ->Args({2000, 1})
-    ->Args({2000, 2})
-    ->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 

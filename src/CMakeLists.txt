@@ -19,19 +19,6 @@ target_link_libraries(thicken
   PRIVATE thicken_warnings SUNDIALS::cvode cholmod nanoflann::nanoflann thicken_toml
           nlohmann_json::nlohmann_json)
 
-# OpenMP shares the pair, assembly and matrix-product loops among threads (core/parallel); a
-# build without it (THICKEN_OPENMP=OFF, or a compiler without OpenMP) runs them on one thread.
-if(THICKEN_OPENMP)
-  find_package(OpenMP COMPONENTS CXX)
-  if(OpenMP_CXX_FOUND)
-    target_link_libraries(thicken PRIVATE OpenMP::OpenMP_CXX)
-    # Eigen's own OpenMP products are for large dense matrices; ours are 6x6.
-    target_compile_definitions(thicken PRIVATE EIGEN_DONT_PARALLELIZE)
-  else()
-    message(WARNING "THICKEN_OPENMP: no OpenMP for ${CMAKE_CXX_COMPILER_ID}; building single-threaded")
-  endif()
-endif()
-
 file(GLOB THICKEN_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 add_executable(thicken_cli ${THICKEN_CLI_SOURCES})
 set_target_properties(thicken_cli PROPERTIES OUTPUT_NAME thicken RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

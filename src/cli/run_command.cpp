@@ -13,7 +13,6 @@
 
 #include "thicken/core/error.hpp"
 #include "thicken/core/number_text.hpp"
-#include "thicken/core/parallel.hpp"
 #include "thicken/io/checkpoint_file.hpp"
 #include "thicken/io/output_directory.hpp"
 #include "thicken/io/scene_file.hpp"
@@ -134,16 +133,10 @@ CLI::App* add_run_command(CLI::App& app, RunArguments& args) {
                 "final checkpoint (the analysis of a newer version), integrating nothing")
       ->needs(resume);
   run->add_flag("--quiet,-q", args.quiet, "No progress line");
-  run->add_option("--threads,-t", args.threads,
-                  "Threads sharing the pair, assembly and matrix-product loops; the results do "
-                  "not depend on it (default 1: on 2 cores, 2 were slower up to N = 2000, see "
-                  "docs/performance.md)")
-      ->check(CLI::Range(1, 4096));
   return run;
 }
 
 int run_command(const RunArguments& args) {
-  set_parallel_threads(args.threads);
   RunOptions options;
   if (!args.quiet) options.progress = ProgressPrinter{};
   options.inject_nan_from_strain = nan_fault_strain();

@@ -16,7 +16,6 @@ struct RunArguments {
   bool rewrite_summary = false;  // with resume: recompute a complete run's summary.json
   bool force = false;
   bool quiet = false;
-  int threads = 1;  // for the parallel loops (core/parallel)
 };
 
 CLI::App* add_run_command(CLI::App& app, RunArguments& args);

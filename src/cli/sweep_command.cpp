@@ -27,8 +27,7 @@ std::filesystem::path own_executable() {
 }
 
 // Starts `thicken run` for one run, its output going to the run's log. Returns the pid.
-pid_t start_run(const SweepPlan& plan, const SweepRun& run, const std::filesystem::path& exe,
-                int threads) {
+pid_t start_run(const SweepPlan& plan, const SweepRun& run, const std::filesystem::path& exe) {
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
   const std::string log = plan.log_path(run).string();
@@ -41,9 +40,7 @@ pid_t start_run(const SweepPlan& plan, const SweepRun& run, const std::filesyste
                                    "--out",
                                    plan.run_directory(run).string(),
                                    "--resume-or-start",
-                                   "--quiet",
-                                   "--threads",
-                                   std::to_string(threads)};
+                                   "--quiet"};
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
@@ -73,10 +70,6 @@ CLI::App* add_sweep_command(CLI::App& app, SweepArguments& args) {
   sweep->add_option("sweep", args.sweep, "Sweep file (TOML)")->required();
   sweep->add_option("--jobs,-j", args.jobs, "Runs at a time (default: the file's jobs, or 2)")
       ->check(CLI::Range(1, 1024));
-  sweep
-      ->add_option("--threads,-t", args.threads,
-                   "Threads per run, as thicken run --threads (default 1)")
-      ->check(CLI::Range(1, 4096));
   sweep->add_option("--emit", args.emit, "Write a batch script instead of running: slurm")
       ->check(CLI::IsMember({"slurm"}));
   sweep->add_flag("--collect", args.collect, "Only assemble flowcurve.csv from finished runs");
@@ -120,7 +113,7 @@ int sweep_command(const SweepArguments& args) {
   while (next < todo.size() || !running.empty()) {
     while (next < todo.size() && static_cast<int>(running.size()) < jobs) {
       const SweepRun* r = todo[next++];
-      running[start_run(plan, *r, exe, args.threads)] = r;
+      running[start_run(plan, *r, exe)] = r;
       std::cerr << "thicken sweep: " << r->name << ": started\n";
     }
     int status = 0;

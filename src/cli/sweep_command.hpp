@@ -1,8 +1,8 @@
 #pragma once
-// `thicken sweep SWEEP.toml [--jobs K] [--threads T] [--emit slurm] [--collect]`: runs every
-// combination of a sweep file as its own `thicken run` process, at most K at a time; skips runs
-// already complete (so an interrupted sweep resumes); writes flowcurve.csv. --emit slurm writes a
-// job array instead of running; --collect only assembles flowcurve.csv.
+// `thicken sweep SWEEP.toml [--jobs K] [--emit slurm] [--collect]`: runs every combination of a
+// sweep file as its own `thicken run` process, at most K at a time; skips runs already complete
+// (so an interrupted sweep resumes); writes flowcurve.csv. --emit slurm writes a job array
+// instead of running; --collect only assembles flowcurve.csv.
 #include <CLI/CLI.hpp>
 
 #include <string>
@@ -11,8 +11,7 @@ namespace thicken::cli {
 
 struct SweepArguments {
   std::string sweep;
-  int jobs = 0;     // 0: the sweep file's (default 2)
-  int threads = 1;  // per run (thicken run --threads)
+  int jobs = 0;  // 0: the sweep file's (default 2)
   std::string emit;
   bool collect = false;
 };

@@ -3,8 +3,6 @@
 #include <algorithm>
 #include <cmath>
 
-#include "thicken/core/parallel.hpp"
-
 namespace thicken {
 
 void ResistanceMatrix::reset(std::span<const double> translational,
@@ -22,18 +20,6 @@ void ResistanceMatrix::add_pair(std::uint32_t i, std::uint32_t j, const PairResi
   diagonal_[i] += r.ii;
   diagonal_[j] += r.jj;
   off_diagonal_.push_back({i, j, r.ij});
-}
-
-void ResistanceMatrix::add_pairs(std::span<const PairHydrodynamics> pairs) {
-  const std::size_t first = off_diagonal_.size();
-  off_diagonal_.resize(first + pairs.size());
-  parallel_for(pairs.size(), kParallelMinimum, [&](std::size_t k) {
-    off_diagonal_[first + k] = {pairs[k].i, pairs[k].j, pairs[k].resistance.ij};
-  });
-  for (const auto& h : pairs) {
-    diagonal_[h.i] += h.resistance.ii;
-    diagonal_[h.j] += h.resistance.jj;
-  }
 }
 
 void ResistanceMatrix::sparsified(const ResistanceMatrix& r, double threshold) {

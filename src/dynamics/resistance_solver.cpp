@@ -16,7 +16,6 @@
 
 #include "thicken/core/error.hpp"
 #include "thicken/dynamics/block_ldlt.hpp"
-#include "thicken/dynamics/block_rows.hpp"
 
 namespace thicken {
 namespace {
@@ -140,7 +139,27 @@ class ConjugateGradient final : public ResistanceSolver {
       for (std::size_t p = 0; p < n; ++p)
         inverse_diagonal_[p] = r.diagonal()[p].llt().solve(Mat6::Identity());
     }
-    rows_.build(r);
+    // Block rows: count, prefix sum, fill.
+    row_begin_.assign(n + 1, 0);
+    for (std::size_t p = 0; p < n; ++p) row_begin_[p + 1] = 1;
+    for (const auto& b : r.off_diagonal()) {
+      ++row_begin_[b.i + 1];
+      ++row_begin_[b.j + 1];
+    }
+    for (std::size_t p = 0; p < n; ++p) row_begin_[p + 1] += row_begin_[p];
+    column_.resize(row_begin_[n]);
+    block_.resize(row_begin_[n]);
+    fill_.assign(row_begin_.begin(), row_begin_.end() - 1);
+    for (std::size_t p = 0; p < n; ++p) {
+      column_[fill_[p]] = static_cast<std::uint32_t>(p);
+      block_[fill_[p]++] = r.diagonal()[p];
+    }
+    for (const auto& b : r.off_diagonal()) {
+      column_[fill_[b.i]] = b.j;
+      block_[fill_[b.i]++] = b.block;
+      column_[fill_[b.j]] = b.i;
+      block_[fill_[b.j]++] = b.block.transpose();
+    }
     ++stats_.factorizations;
     stats_.matrix_non_zeros = r.non_zeros();
     stats_.factorize_seconds += seconds_since(t0);
@@ -232,7 +251,15 @@ class ConjugateGradient final : public ResistanceSolver {
   }
 
  private:
-  void multiply(const Eigen::VectorXd& x, Eigen::VectorXd& y) const { rows_.multiply(x, y); }
+  void multiply(const Eigen::VectorXd& x, Eigen::VectorXd& y) const {
+    y.resize(x.size());
+    for (std::size_t p = 0; p + 1 < row_begin_.size(); ++p) {
+      Vec6 acc = Vec6::Zero();
+      for (std::size_t k = row_begin_[p]; k < row_begin_[p + 1]; ++k)
+        acc.noalias() += block_[k] * x.segment<6>(6 * column_[k]);
+      y.segment<6>(6 * p) = acc;
+    }
+  }
   void precondition(const Eigen::VectorXd& r, Eigen::VectorXd& z) const {
     if (lagged_) return single_ ? factor_.apply_single(r, z) : factor_.apply(r, z);
     z.resize(r.size());
@@ -250,7 +277,9 @@ class ConjugateGradient final : public ResistanceSolver {
   double stale_iterations_ = 0.0;             // iterations beyond one per solve since the factor
   double factorisation_in_iterations_ = 0.0;  // what a factorisation costs, in CG iterations
   std::vector<Mat6> inverse_diagonal_;
-  BlockRows rows_;  // of the matrix of the last factorize
+  std::vector<std::size_t> row_begin_, fill_;
+  std::vector<std::uint32_t> column_;
+  std::vector<Mat6> block_;
   std::vector<Eigen::VectorXd> last_;
   Eigen::VectorXd r_, z_, p_, q_;
 };

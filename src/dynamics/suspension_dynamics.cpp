@@ -328,8 +328,8 @@ void SuspensionDynamics::solve_hydrodynamic() {
     forcing_contact_.segment<3>(6 * i) = contributions_.force[i];
     forcing_contact_.segment<3>(6 * i + 3) = contributions_.torque[i];
   }
-  resistance_.add_pairs(contributions_.hydrodynamics);
   for (const auto& h : contributions_.hydrodynamics) {
+    resistance_.add_pair(h.i, h.j, h.resistance);
     forcing_strain_.segment<6>(6 * h.i) += h.unit_strain.on_i;
     forcing_strain_.segment<6>(6 * h.j) += h.unit_strain.on_j;
   }

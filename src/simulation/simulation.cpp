@@ -11,7 +11,6 @@
 
 #include "thicken/core/error.hpp"
 #include "thicken/core/number_text.hpp"
-#include "thicken/core/parallel.hpp"
 #include "thicken/core/version.hpp"
 #include "thicken/dynamics/suspension_dynamics.hpp"
 #include "thicken/integrate/integrator.hpp"
@@ -666,7 +665,6 @@ class Run {
       summary["time_split"]["checkpoints"] = checkpoint_seconds_;
       summary["time_split"]["integrator_and_outputs"] = wall - t.total() - checkpoint_seconds_;
     }
-    summary["threads"] = parallel_threads();
     if (system_.has_friction()) {
       auto& ev = summary["events"] = to_json(system_.events());
       ev["restarts"] = stats.restarts;

@@ -138,52 +138,6 @@ TEST(CliRun, BadSceneIsRefusedWithTheKeyAndExitCode2BeforeAnyOutput) {
   fs::remove_all(dir);
 }
 
-// The paper's scene (lubrication, friction, stress control) on two threads is the run on one,
-// to the last bit of the final configuration; --threads 0 is refused.
-TEST(CliRun, TwoThreadsRunThePapersSceneExactlyAsOne) {
-  const fs::path dir = fresh_dir("threads");
-  std::ifstream in(fs::path(THICKEN_SOURCE_DIR) / "examples" / "guy2020" / "scene.toml");
-  std::stringstream text;
-  text << in.rdbuf();
-  std::string scene_text = text.str();
-  auto set = [&](const std::string& key, const std::string& value) {
-    const auto at = scene_text.find("\n" + key + " = ");
-    ASSERT_NE(at, std::string::npos) << key;
-    const auto end = scene_text.find('\n', at + 1);
-    scene_text.replace(at + 1, end - at - 1, key + " = " + value);
-  };
-  set("count", "400");
-  set("shear_stress", "10.0");
-  set("strain", "0.02");
-  set("average_from", "0.0");
-  set("average_to", "0.02");
-  const fs::path scene = write_scene(dir, scene_text);
-  std::string final_xyz[2];
-  long rhs[2] = {0, 0};
-  for (int threads : {1, 2}) {
-    const fs::path out = dir / ("out" + std::to_string(threads));
-    const Result r = run_cli("run " + scene.string() + " -q --threads " + std::to_string(threads) +
-                             " --out " + out.string());
-    ASSERT_EQ(r.exit_code, 0) << r.output;
-    std::stringstream xyz;
-    xyz << std::ifstream(out / "final.xyz").rdbuf();
-    final_xyz[threads - 1] = xyz.str();
-    const auto summary = nlohmann::json::parse(std::ifstream(out / "summary.json"));
-    EXPECT_EQ(summary["threads"], threads);
-    rhs[threads - 1] = summary["solver"]["rhs_evals"].get<long>();
-  }
-  EXPECT_GT(rhs[0], 10);
-  EXPECT_EQ(rhs[1], rhs[0]);
-  EXPECT_FALSE(final_xyz[0].empty());
-  EXPECT_EQ(final_xyz[1], final_xyz[0]);
-
-  const Result bad =
-      run_cli("run " + scene.string() + " -q --threads 0 --out " + (dir / "out0").string());
-  EXPECT_NE(bad.exit_code, 0);
-  EXPECT_NE(bad.output.find("--threads"), std::string::npos) << bad.output;
-  EXPECT_FALSE(fs::exists(dir / "out0" / "summary.json"));
-}
-
 TEST(CliRun, FrictionalRunReportsFractionsEventsAndContactSnapshots) {
   const fs::path dir = fresh_dir("friction");
   std::string text = kTinyScene;

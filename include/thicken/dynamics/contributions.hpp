@@ -22,14 +22,8 @@ struct Contributions {
   std::vector<Vec3> torque;  // non-hydrodynamic torque on each particle, F* a
   std::vector<Mat3>
       virial;  // per pair term: sum over pairs of r_ij (x) F_ij (not symmetrised, not / V)
-  // Pairs within range of a resistance term, and the index into pair_terms of each: from the
-  // last accumulation that did not skip the resistance terms (reset leaves them).
-  std::vector<PairHydrodynamics> hydrodynamics;
-  std::vector<std::uint32_t> hydrodynamics_term;
-  // Scratch of accumulate_pair_forces: the pairs some term acts on, per part of the pair list,
-  // and the geometry of each hydrodynamics entry (pointing into them).
-  std::vector<std::vector<PairGeometry>> acted_on;
-  std::vector<const PairGeometry*> hydrodynamics_geometry;
+  std::vector<PairHydrodynamics> hydrodynamics;   // pairs within range of a resistance term
+  std::vector<std::uint32_t> hydrodynamics_term;  // index into pair_terms of each entry above
   std::size_t contacts = 0;                       // pairs with h < 0
   std::array<std::size_t, 3> contacts_by_type{};  // by contact_type: 11, 12, 22
   double largest_overlap = 0.0;                   // max over pairs of -h, 0 if none
@@ -46,9 +40,8 @@ struct PairInputs {
 };
 
 // Accumulates into out (call out.reset first). When want_virial is false the virial is skipped.
-// Resistance terms (lubrication) replace out.hydrodynamics by their pairs' instead of adding a
-// force, unless skip_resistance (a Jacobian probe with the resistance frozen needs the forces
-// only), which leaves out.hydrodynamics as it was.
+// Resistance terms (lubrication) add their pair hydrodynamics instead of a force, unless
+// skip_resistance (a Jacobian probe with the resistance frozen needs the forces only).
 // reach_squared, if given, is NeighbourList::reach_squared(): pairs beyond it are skipped before
 // any term is asked (most listed pairs, since the list has a skin).
 void accumulate_pair_forces(std::span<const InteractionTerm* const> pair_terms,

@@ -11,16 +11,12 @@
 #include <Eigen/SparseCore>
 
 #include "thicken/terms/lubrication_functions.hpp"
-#include "thicken/terms/pair_hydrodynamics.hpp"
 
 namespace thicken {
 
 class ResistanceMatrix {
  public:
   struct OffDiagonal {
-    OffDiagonal() {}  // uninitialised: add_pairs sizes the list, then writes every entry
-    OffDiagonal(std::uint32_t i_, std::uint32_t j_, const Mat6& block_)
-        : i(i_), j(j_), block(block_) {}
     std::uint32_t i;
     std::uint32_t j;
     Mat6 block;  // rows i, columns j
@@ -29,8 +25,6 @@ class ResistanceMatrix {
   // Starts a new matrix with drag only: translational[i] on F-U, rotational[i] on T-Omega.
   void reset(std::span<const double> translational, std::span<const double> rotational);
   void add_pair(std::uint32_t i, std::uint32_t j, const PairResistance& r);
-  // add_pair for each pair in order (the off-diagonal copies shared among threads).
-  void add_pairs(std::span<const PairHydrodynamics> pairs);
 
   std::size_t particles() const { return diagonal_.size(); }
   std::size_t dimension() const { return 6 * diagonal_.size(); }

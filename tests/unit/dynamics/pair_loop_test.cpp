@@ -6,7 +6,6 @@
 #include <cmath>
 
 #include "support/resistance_fixture.hpp"
-#include "thicken/core/parallel.hpp"
 #include "thicken/dynamics/contributions.hpp"
 #include "thicken/terms/contact_spring.hpp"
 
@@ -55,66 +54,6 @@ TEST(PairLoop, TheReachScreenSkipsOnlyPairsNoTermActsOn) {
     EXPECT_EQ(screened.torque[i], all.torque[i]);
   }
   EXPECT_EQ(screened.virial[0], all.virial[0]);
-}
-
-// The pair loop shared among threads gives what one thread gives, to the last bit.
-TEST(PairLoop, TwoThreadsGiveOneThreadsSumsExactly) {
-  Configuration c = dense_configuration(400, 0.5, 11);
-  for (auto& x : c.particles.position) x *= 0.995;
-  const Lubrication lub(LubricationParams{});
-  const ContactSpring spring(ContactSpringParams{1e4});
-  const InteractionTerm* terms[] = {&spring, &lub};
-  NeighbourList list(NeighbourSettings{1.0},
-                     [&](double ai, double aj) { return std::max(lub.range(ai, aj), 0.0); });
-  list.build(c.particles.position, c.particles.radius, c.box, 0.3);
-  const PairInputs in{c.particles.position, c.particles.radius, c.particles.species, &c.box, 0.3};
-  Contributions one, two;
-  one.reset(c.particles.size(), 2);
-  accumulate_pair_forces(terms, list.pairs(), in, true, one);
-  set_parallel_threads(2);
-  two.reset(c.particles.size(), 2);
-  accumulate_pair_forces(terms, list.pairs(), in, true, two);
-  set_parallel_threads(1);
-  ASSERT_GT(list.pairs().size(), 4 * kParallelMinimum);  // long enough to be shared
-  ASSERT_GT(one.contacts, 10u);
-  EXPECT_EQ(two.contacts, one.contacts);
-  EXPECT_EQ(two.contacts_by_type, one.contacts_by_type);
-  EXPECT_EQ(two.largest_overlap, one.largest_overlap);
-  for (std::size_t i = 0; i < c.particles.size(); ++i) {
-    ASSERT_EQ(two.force[i], one.force[i]) << "particle " << i;
-    ASSERT_EQ(two.torque[i], one.torque[i]) << "particle " << i;
-  }
-  EXPECT_EQ(two.virial[0], one.virial[0]);
-  ASSERT_EQ(two.hydrodynamics.size(), one.hydrodynamics.size());
-  for (std::size_t p = 0; p < one.hydrodynamics.size(); ++p) {
-    ASSERT_EQ(two.hydrodynamics[p].i, one.hydrodynamics[p].i);
-    ASSERT_EQ(two.hydrodynamics[p].j, one.hydrodynamics[p].j);
-    ASSERT_EQ(two.hydrodynamics[p].resistance.ij, one.hydrodynamics[p].resistance.ij);
-    ASSERT_EQ(two.hydrodynamics[p].unit_strain.on_i, one.hydrodynamics[p].unit_strain.on_i);
-  }
-}
-
-// A frozen probe's loop (skip_resistance) leaves the last pair hydrodynamics as they were.
-TEST(PairLoop, SkippingTheResistanceTermsKeepsTheLastPairHydrodynamics) {
-  Configuration c = dense_configuration(300, 0.5, 7);
-  const Lubrication lub(LubricationParams{});
-  const ContactSpring spring(ContactSpringParams{1e4});
-  const InteractionTerm* terms[] = {&spring, &lub};
-  NeighbourList list(NeighbourSettings{1.0},
-                     [&](double ai, double aj) { return std::max(lub.range(ai, aj), 0.0); });
-  list.build(c.particles.position, c.particles.radius, c.box, 0.3);
-  const PairInputs in{c.particles.position, c.particles.radius, c.particles.species, &c.box, 0.3};
-  Contributions out;
-  out.reset(c.particles.size(), 2);
-  accumulate_pair_forces(terms, list.pairs(), in, true, out);
-  const auto before = out.hydrodynamics.size();
-  ASSERT_GT(before, 100u);
-  const Mat6 first = out.hydrodynamics.front().resistance.ij;
-  out.reset(c.particles.size(), 2);
-  accumulate_pair_forces(terms, list.pairs(), in, true, out, /*skip_resistance=*/true);
-  ASSERT_EQ(out.hydrodynamics.size(), before);
-  EXPECT_EQ(out.hydrodynamics.front().resistance.ij, first);
-  EXPECT_EQ(out.hydrodynamics_term.size(), before);
 }
 
 }  // namespace
