@@ -13,7 +13,7 @@
 #include <string>
 
 #include "thicken/core/error.hpp"
-#include "thicken/integrate/vectorised_reductions.hpp"
+#include "thicken/integrate/vectorised_operations.hpp"
 
 namespace thicken {
 namespace {
@@ -144,7 +144,7 @@ void CvodeIntegrator::create(double t0, double first_step) {
 
   check(SUNContext_Create(nullptr, &h_->ctx), "SUNContext_Create");
   h_->y = check_ptr(N_VNew_Serial(n, h_->ctx), "N_VNew_Serial");
-  use_vectorised_reductions(h_->y);
+  use_vectorised_operations(h_->y);
   std::copy(y_.begin(), y_.end(), N_VGetArrayPointer(h_->y));
 
   const bool bdf = settings_.method == IntegrationMethod::bdf;
