@@ -99,6 +99,7 @@ SuspensionDynamics::SuspensionDynamics(const Configuration& initial, const Contr
                        "contact force");
     friction_.emplace(*friction, normal_stiffness_);
     build_slots(particles_.position, strain0_);
+    probe_over_slots_ = force_terms_act_in_contact_only();
     // A contact that starts at or above the critical load starts frictional, with a relaxed
     // spring (the configuration carries no spring state).
     slot_state_.assign(slots_.size(), FrictionState::frictionless);
@@ -112,6 +113,7 @@ SuspensionDynamics::SuspensionDynamics(const Configuration& initial, const Contr
 void SuspensionDynamics::build_slots(std::span<const Vec3> r, double strain) {
   slot_list_.build(r, particles_.radius, box_, strain);
   slots_ = slot_list_.pairs();
+  force_reach_squared(slots_, slot_force_reach_squared_);
   // A new layout restarts the integrator: springs are written relative to a zero anchor.
   spring_anchor_.assign(slots_.size(), Vec3::Zero());
   slot_layout_gap_.resize(slots_.size());
@@ -237,22 +239,39 @@ double SuspensionDynamics::largest_step(std::span<const double>, std::span<const
   return fastest > 0.0 ? displacement / fastest : std::numeric_limits<double>::infinity();
 }
 
+double SuspensionDynamics::force_reach_squared(double ai, double aj) const {
+  double reach_squared = -1.0;  // no force term: no pair passes
+  for (const InteractionTerm* term : pair_terms_) {
+    if (term->has_pair_resistance()) continue;
+    const double reach = ai + aj + term->range(ai, aj);
+    reach_squared = std::max(reach_squared, reach * reach);
+  }
+  return reach_squared;
+}
+
+void SuspensionDynamics::force_reach_squared(std::span<const NeighbourPair> pairs,
+                                             std::vector<double>& out) const {
+  out.resize(pairs.size());
+  for (std::size_t n = 0; n < pairs.size(); ++n)
+    out[n] = force_reach_squared(particles_.radius[pairs[n].i], particles_.radius[pairs[n].j]);
+}
+
 const std::vector<double>& SuspensionDynamics::force_reach_squared() {
   if (force_reach_build_ == neighbours_.build_count()) return force_reach_squared_;
-  const auto& pairs = neighbours_.pairs();
-  force_reach_squared_.resize(pairs.size());
-  for (std::size_t n = 0; n < pairs.size(); ++n) {
-    const double ai = particles_.radius[pairs[n].i], aj = particles_.radius[pairs[n].j];
-    double reach_squared = -1.0;  // no force term: no pair passes
-    for (const InteractionTerm* term : pair_terms_) {
-      if (term->has_pair_resistance()) continue;
-      const double reach = ai + aj + term->range(ai, aj);
-      reach_squared = std::max(reach_squared, reach * reach);
-    }
-    force_reach_squared_[n] = reach_squared;
-  }
+  force_reach_squared(neighbours_.pairs(), force_reach_squared_);
   force_reach_build_ = neighbours_.build_count();
   return force_reach_squared_;
+}
+
+bool SuspensionDynamics::force_terms_act_in_contact_only() const {
+  std::vector<double> radii(particles_.radius.begin(), particles_.radius.end());
+  std::sort(radii.begin(), radii.end());
+  radii.erase(std::unique(radii.begin(), radii.end()), radii.end());
+  for (const double ai : radii)
+    for (const double aj : radii)
+      for (const InteractionTerm* term : pair_terms_)
+        if (!term->has_pair_resistance() && term->range(ai, aj) > 0.0) return false;
+  return true;
 }
 
 void SuspensionDynamics::evaluate(std::span<const double> y, bool want_stress) {
@@ -266,9 +285,16 @@ void SuspensionDynamics::evaluate(std::span<const double> y, bool want_stress) {
     const ScopedTimer timer(time_.pair_terms);
     contributions_.reset(particles_.size(), pair_terms_.size());
     const PairInputs in{r, particles_.radius, particles_.species, &box_, gamma};
-    accumulate_pair_forces(pair_terms_, neighbours_.pairs(), in,
-                           want_stress || is_stress_controlled(), contributions_, frozen_,
-                           frozen_ ? force_reach_squared() : neighbours_.reach_squared());
+    // A frozen probe needs the contact forces alone, and every pair that can touch owns a slot:
+    // its loop runs over the slots, a few times fewer than the listed pairs. Both lists are
+    // sorted, so the contacts are summed in the same order either way.
+    if (frozen_ && probe_over_slots_)
+      accumulate_pair_forces(pair_terms_, slots_, in, want_stress || is_stress_controlled(),
+                             contributions_, true, slot_force_reach_squared_);
+    else
+      accumulate_pair_forces(pair_terms_, neighbours_.pairs(), in,
+                             want_stress || is_stress_controlled(), contributions_, frozen_,
+                             frozen_ ? force_reach_squared() : neighbours_.reach_squared());
   }
   // A trial state beyond the slots' skin: CVODE retries with a smaller step.
   if (friction_ && slot_list_.needs_rebuild(r, gamma))

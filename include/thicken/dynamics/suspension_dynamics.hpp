@@ -175,7 +175,15 @@ class SuspensionDynamics final : public OdeSystem {
   // springs): their reach squared per listed pair, for the pair loop's screen, made again after
   // each neighbour build.
   const std::vector<double>& force_reach_squared();
+  double force_reach_squared(double ai, double aj) const;
+  void force_reach_squared(std::span<const NeighbourPair> pairs, std::vector<double>& out) const;
   std::vector<double> force_reach_squared_;
+  // With friction, when no force term reaches beyond contact, every pair a frozen probe needs
+  // owns a spring slot: the probes' pair loop runs over the slots (their reach in
+  // slot_force_reach_squared_).
+  bool force_terms_act_in_contact_only() const;
+  bool probe_over_slots_ = false;
+  std::vector<double> slot_force_reach_squared_;
   std::size_t force_reach_build_ = 0;  // the build it belongs to (builds count from 1)
   bool has_resistance_ = false;
   NeighbourList neighbours_;

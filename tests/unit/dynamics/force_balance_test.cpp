@@ -321,6 +321,29 @@ double frozen_jv_deviation(double overlap_scale, const Control& control, bool ch
   return deviation;
 }
 
+// With friction a frozen probe sums the contact forces over the spring slots, not the
+// neighbour list: at the base state it must find every contact the main evaluation found, and so
+// return the base's rates.
+TEST(ForceBalance, FrozenProbesWithFrictionFindEveryContactOverTheSlots) {
+  Configuration c = dense_configuration(120, 0.5, 12);
+  for (auto& r : c.particles.radius) r *= 1.0002;
+  Scene scene = lubricated_scene(StressControl{0.5});
+  FrictionParams friction;
+  friction.mu = 1.0;
+  friction.critical_load = 0.01;  // low: many contacts frictional
+  scene.terms.push_back(friction);
+  SuspensionDynamics dynamics(c, scene, NeighbourSettings{0.5});
+  ASSERT_TRUE(dynamics.has_friction());
+  const std::vector<double> y = dynamics.initial_state();
+  EXPECT_GT(dynamics.observe(0.0, y).contacts, 20u);
+  std::vector<double> f0(y.size()), fp(y.size());
+  dynamics.rhs(0.0, y, f0);
+  dynamics.jacobian_rhs(0.0, y, fp);
+  // To round-off: the probe composes its velocity from the base's and a solve for a zero change.
+  for (std::size_t k = 0; k < y.size(); ++k)
+    ASSERT_NEAR(fp[k], f0[k], 1e-10 * (1.0 + std::abs(f0[k]))) << "component " << k;
+}
+
 TEST(ForceBalance, FrozenProbesLineariseAroundTheLastMainEvaluation) {
   const Control stress = StressControl{0.5};
   // Overlaps up to 4e-4 a (contact forces up to a few F*), as in the paper's scenes.
