@@ -285,15 +285,16 @@ void SuspensionDynamics::evaluate(std::span<const double> y, bool want_stress) {
     const ScopedTimer timer(time_.pair_terms);
     contributions_.reset(particles_.size(), pair_terms_.size());
     const PairInputs in{r, particles_.radius, particles_.species, &box_, gamma};
+    const bool want_virial = want_stress || is_stress_controlled();
     // A frozen probe needs the contact forces alone, and every pair that can touch owns a slot:
-    // its loop runs over the slots, a few times fewer than the listed pairs. Both lists are
-    // sorted, so the contacts are summed in the same order either way.
+    // its loop runs over the slots, fewer than the listed pairs. Both lists are sorted, so the
+    // contacts are summed in the same order either way.
     if (frozen_ && probe_over_slots_)
-      accumulate_pair_forces(pair_terms_, slots_, in, want_stress || is_stress_controlled(),
-                             contributions_, true, slot_force_reach_squared_);
+      accumulate_pair_forces(pair_terms_, slots_, in, want_virial, contributions_, true,
+                             slot_force_reach_squared_);
     else
-      accumulate_pair_forces(pair_terms_, neighbours_.pairs(), in,
-                             want_stress || is_stress_controlled(), contributions_, frozen_,
+      accumulate_pair_forces(pair_terms_, neighbours_.pairs(), in, want_virial, contributions_,
+                             frozen_,
                              frozen_ ? force_reach_squared() : neighbours_.reach_squared());
   }
   // A trial state beyond the slots' skin: CVODE retries with a smaller step.
