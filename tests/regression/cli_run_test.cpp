@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <vector>
 
 namespace {
 
@@ -65,13 +66,32 @@ TEST(CliRun, WritesTimeseriesSummaryFinalConfigurationAndTrajectory) {
         "eta_r", "N1", "N2", "pressure", "Z", "largest_overlap", "steps", "rhs_evals"})
     EXPECT_NE(header.find(col), std::string::npos) << col;
   int rows = 0;
-  for (std::string line; std::getline(ts, line);) ++rows;
+  // The window's viscosity from the rows themselves: per output interval, the mean stress over
+  // the strain per time, averaged over the intervals of [0.1, 0.2].
+  std::vector<double> strain, time, sigma;
+  for (std::string line; std::getline(ts, line);) {
+    ++rows;
+    std::stringstream cells(line);
+    std::string c[4];
+    for (auto& s : c) std::getline(cells, s, ',');
+    if (std::stod(c[0]) < 0.1 - 1e-9) continue;
+    strain.push_back(std::stod(c[0]));
+    time.push_back(std::stod(c[1]));
+    sigma.push_back(std::stod(c[3]));
+  }
   EXPECT_EQ(rows, 11);  // strain 0, 0.02, ..., 0.2
+  ASSERT_EQ(strain.size(), 6u);
+  double eta_sum = 0.0;
+  for (std::size_t k = 0; k + 1 < strain.size(); ++k)
+    eta_sum +=
+        0.5 * (sigma[k] + sigma[k + 1]) * (time[k + 1] - time[k]) / (strain[k + 1] - strain[k]);
+  const double eta_rows = eta_sum / static_cast<double>(strain.size() - 1);
 
   nlohmann::json summary = nlohmann::json::parse(std::ifstream(dir / "out" / "summary.json"));
-  EXPECT_TRUE(summary["eta_r"]["mean"].is_number());
   EXPECT_TRUE(summary["eta_r"]["sem"].is_number());
-  EXPECT_GT(summary["eta_r"]["mean"].get<double>(), 1.0);  // contacts add to the solvent's 1
+  const double eta = summary["eta_r"]["mean"].get<double>();
+  EXPECT_NEAR(eta, eta_rows, 1e-6 * eta_rows);
+  EXPECT_GT(eta, 1.0);  // contacts add to the solvent's 1
   EXPECT_GT(summary["solver"]["steps"].get<long>(), 0);
   EXPECT_GT(summary["solver"]["rhs_evals"].get<long>(), 0);
   EXPECT_TRUE(summary["wall_seconds"].is_number());
