@@ -61,8 +61,10 @@ void install_stop_handlers() {
   sigaction(SIGTERM, &action, nullptr);
 }
 
-// The test hook of the failure tests: THICKEN_FAULT=nan_rhs@<strain>.
+// The failure tests' hook, THICKEN_FAULT=nan_rhs@<strain>: only in thicken-test-hooks, a build
+// of this front end for the tests; the shipping `thicken` reads no such variable.
 double nan_fault_strain() {
+#ifdef THICKEN_TEST_HOOKS
   const char* fault = std::getenv("THICKEN_FAULT");
   if (!fault) return std::numeric_limits<double>::infinity();
   const std::string f = fault;
@@ -70,6 +72,9 @@ double nan_fault_strain() {
   if (f.rfind(prefix, 0) != 0)
     throw InputError("THICKEN_FAULT", "\"" + f + "\"", "nan_rhs@<strain> (a test hook)");
   return std::stod(f.substr(prefix.size()));
+#else
+  return std::numeric_limits<double>::infinity();
+#endif
 }
 
 void print_summary(const nlohmann::json& summary, const std::filesystem::path& out) {

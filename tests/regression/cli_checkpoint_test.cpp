@@ -27,6 +27,7 @@ using thicken::test::fresh_dir;
 using thicken::test::read_file;
 using thicken::test::Result;
 using thicken::test::run_cli;
+using thicken::test::run_cli_with_fault;
 using thicken::test::start_cli;
 using thicken::test::wait_exit_code;
 
@@ -304,8 +305,8 @@ TEST(CliFailure, TooMuchWorkIsExplainedAndCheckpointed) {
 TEST(CliFailure, ANaNInTheRightHandSideIsExplainedAndTheLastGoodStateKept) {
   const fs::path d = fresh_dir("fail_nan");
   const fs::path scene = scene_in(d);
-  const Result r = run_cli("run " + scene.string() + " -q --out " + (d / "a").string(),
-                           "THICKEN_FAULT=nan_rhs@0.07");
+  const Result r = run_cli_with_fault("run " + scene.string() + " -q --out " + (d / "a").string(),
+                                      "nan_rhs@0.07");
   expect_explained_failure(d / "a", r, "not finite", "stiffer");
   // The last good state is before the fault, and the run can resume from it (the fault is gone).
   const auto s = summary_of(d / "a");
@@ -314,6 +315,19 @@ TEST(CliFailure, ANaNInTheRightHandSideIsExplainedAndTheLastGoodStateKept) {
   const Result resumed = run_cli("run -q --resume " + (d / "a").string());
   EXPECT_EQ(resumed.exit_code, 0) << resumed.output;
   EXPECT_EQ(summary_of(d / "a")["status"], "complete");
+  fs::remove_all(d);
+}
+
+TEST(CliFailure, TheShippingBinaryHasNoFaultHook) {
+  const fs::path d = fresh_dir("no_fault_hook");
+  const fs::path scene = scene_in(d);
+  // The hook's value, and one the hook would refuse: the shipping `thicken` reads neither.
+  for (const char* fault : {"nan_rhs@0.0", "not-a-fault"}) {
+    const Result r = run_cli("run " + scene.string() + " -q --force --out " + (d / "a").string(),
+                             std::string("THICKEN_FAULT=") + fault);
+    EXPECT_EQ(r.exit_code, 0) << fault << "\n" << r.output;
+    EXPECT_EQ(summary_of(d / "a")["status"], "complete") << fault;
+  }
   fs::remove_all(d);
 }
 

@@ -19,18 +19,26 @@ struct Result {
   std::string output;  // stdout and stderr
 };
 
-// environment: assignments put before the command (e.g. "THICKEN_FAULT=nan_rhs@0.1").
-inline Result run_cli(const std::string& args, const std::string& environment = "") {
+// The command line of cli (the shipping `thicken` unless told), with the environment's
+// assignments put before it.
+inline Result run_cli(const std::string& args, const std::string& environment = "",
+                      const std::string& cli = THICKEN_CLI) {
   const fs::path log =
       fs::temp_directory_path() / ("thicken_cli_" + std::to_string(::getpid()) + ".log");
-  const std::string cmd = (environment.empty() ? "" : environment + " ") +
-                          std::string(THICKEN_CLI) + " " + args + " > " + log.string() + " 2>&1";
+  const std::string cmd = (environment.empty() ? "" : environment + " ") + cli + " " + args +
+                          " > " + log.string() + " 2>&1";
   const int status = std::system(cmd.c_str());
   std::ifstream in(log);
   std::stringstream ss;
   ss << in.rdbuf();
   fs::remove(log);
   return {WEXITSTATUS(status), ss.str()};
+}
+
+// The command line built with the failure tests' hook, given THICKEN_FAULT=fault (e.g.
+// "nan_rhs@0.1": every right-hand side from that strain on is a NaN).
+inline Result run_cli_with_fault(const std::string& args, const std::string& fault) {
+  return run_cli(args, "THICKEN_FAULT=" + fault, THICKEN_CLI_TEST_HOOKS);
 }
 
 // Registers a scratch directory for removal when the test program ends (test_directories.cpp).
