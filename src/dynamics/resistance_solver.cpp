@@ -48,12 +48,13 @@ class DirectSolver final : public ResistanceSolver {
       factorization_.analyzePattern(lower_.template selfadjointView<Eigen::Lower>());
       outer_.assign(lower_.outerIndexPtr(), lower_.outerIndexPtr() + lower_.outerSize() + 1);
       inner_.assign(lower_.innerIndexPtr(), lower_.innerIndexPtr() + lower_.nonZeros());
-      ++stats_.symbolic_analyses;
+      ++stats_.pattern_analyses;
     }
     factorization_.factorize(lower_.template selfadjointView<Eigen::Lower>());
     if (factorization_.info() != Eigen::Success)
       throw Error(std::string(name_) +
                   ": factorisation of the resistance matrix failed (not positive definite?)");
+    ++stats_.matrix_setups;
     ++stats_.factorizations;
     stats_.matrix_non_zeros = r.non_zeros();
     stats_.factor_non_zeros = factor_non_zeros();
@@ -122,7 +123,7 @@ class ConjugateGradient final : public ResistanceSolver {
         } else {
           factor_.compute(r);
         }
-        ++stats_.symbolic_analyses;
+        ++stats_.factorizations;
         stats_.factor_non_zeros = 36 * (2 * factor_.factor_blocks() + n);
         last_main_iterations_ = 0;
         stale_iterations_ = 0.0;
@@ -154,7 +155,7 @@ class ConjugateGradient final : public ResistanceSolver {
       column_[fill_[b.j]] = b.i;
       block_[fill_[b.j]++] = b.block.transpose();
     }
-    ++stats_.factorizations;
+    ++stats_.matrix_setups;
     stats_.matrix_non_zeros = r.non_zeros();
     stats_.factorize_seconds += seconds_since(t0);
   }

@@ -128,27 +128,32 @@ class Reader {
   std::string path_;
 };
 
-IntegratorStatistics read_statistics(const Reader& r) {
-  IntegratorStatistics s;
-  s.steps = r.integer("steps");
-  s.rhs_evals = r.integer("rhs_evals");
-  s.linear_rhs_evals = r.integer("linear_rhs_evals");
-  s.error_test_failures = r.integer("error_test_failures");
-  s.nonlinear_iterations = r.integer("nonlinear_iterations");
-  s.nonlinear_failures = r.integer("nonlinear_failures");
-  s.linear_iterations = r.integer("linear_iterations");
-  s.root_evals = r.integer("root_evals");
-  s.roots_found = r.integer("roots_found");
-  s.restarts = r.integer("restarts");
+// A statistics record, field by field as its declaration lists them (core/fields.hpp).
+template <class S>
+S read_fields(const Reader& r) {
+  S s;
+  for_each_field<S>([&](const auto& field) {
+    using T = std::remove_reference_t<decltype(s.*field.member)>;
+    if constexpr (std::is_floating_point_v<T>)
+      s.*field.member = r.number(field.name);
+    else
+      s.*field.member = static_cast<T>(r.integer(field.name));
+  });
   return s;
 }
 
+// Checkpoints written before matrix_setups and pattern_analyses existed counted matrix setups as
+// "factorizations" and, in "symbolic_analyses", the direct solvers' pattern analyses or cg's
+// factor refreshes: only cg iterates, so its iterations tell the two apart.
 ResistanceSolverStatistics read_solver(const Reader& r) {
+  if (r.has("matrix_setups")) return read_fields<ResistanceSolverStatistics>(r);
   ResistanceSolverStatistics s;
-  s.factorizations = r.integer("factorizations");
-  s.symbolic_analyses = r.integer("symbolic_analyses");
+  s.matrix_setups = r.integer("factorizations");
   s.solves = r.integer("solves");
   s.cg_iterations = r.integer("cg_iterations");
+  const long symbolic = r.integer("symbolic_analyses");
+  s.factorizations = s.cg_iterations > 0 ? symbolic : s.matrix_setups;
+  s.pattern_analyses = s.cg_iterations > 0 ? 0 : symbolic;
   s.matrix_non_zeros = static_cast<std::size_t>(r.integer("matrix_non_zeros"));
   s.factor_non_zeros = static_cast<std::size_t>(r.integer("factor_non_zeros"));
   s.factorize_seconds = r.number("factorize_seconds");
@@ -170,13 +175,8 @@ DynamicsSnapshot read_dynamics(const Reader& r) {
       r.fail("frictional_states", "0, 1 or 2 (frictionless, sticking, sliding)");
     d.frictional_states.push_back(static_cast<FrictionState>(states[k]));
   }
-  const Reader e = r.sub("events");
-  d.events = {e.integer("friction_on"), e.integer("friction_off"), e.integer("stick_to_slide"),
-              e.integer("slide_to_stick"), e.integer("relayouts")};
-  const Reader t = r.sub("time_split");
-  d.time_split = {t.number("neighbours"), t.number("pair_terms"), t.number("friction"),
-                  t.number("assembly"),   t.number("factorize"),  t.number("solve"),
-                  t.number("events"),     t.number("relayout")};
+  d.events = read_fields<FrictionEventCounts>(r.sub("events"));
+  d.time_split = read_fields<DynamicsTimeSplit>(r.sub("time_split"));
   d.neighbour_builds = r.integer("neighbour_builds");
   return d;
 }
@@ -305,7 +305,7 @@ Checkpoint decode_checkpoint(std::string_view bytes, const std::string& name) {
     const Reader samples = d.sub("window_samples");
     for (const auto& [column, values] : samples.object().items())
       c.window_samples[column] = samples.array<double>(column.c_str());
-    c.integrator = read_statistics(d.sub("integrator"));
+    c.integrator = read_fields<IntegratorStatistics>(d.sub("integrator"));
     c.force_balance = read_solver(d.sub("force_balance"));
     c.wall_seconds = d.number("wall_seconds");
     c.timeseries_bytes = static_cast<std::uintmax_t>(d.integer("timeseries_bytes"));

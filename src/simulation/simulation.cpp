@@ -246,34 +246,6 @@ double time_at_strain(const Integrator& integrator, std::size_t strain_index, do
   return 0.5 * (t_lo + t_hi);
 }
 
-IntegratorStatistics operator+(IntegratorStatistics a, const IntegratorStatistics& b) {
-  a.steps += b.steps;
-  a.rhs_evals += b.rhs_evals;
-  a.linear_rhs_evals += b.linear_rhs_evals;
-  a.error_test_failures += b.error_test_failures;
-  a.nonlinear_iterations += b.nonlinear_iterations;
-  a.nonlinear_failures += b.nonlinear_failures;
-  a.linear_iterations += b.linear_iterations;
-  a.root_evals += b.root_evals;
-  a.roots_found += b.roots_found;
-  a.restarts += b.restarts;
-  return a;
-}
-
-ResistanceSolverStatistics operator+(ResistanceSolverStatistics a,
-                                     const ResistanceSolverStatistics& b) {
-  a.factorizations += b.factorizations;
-  a.symbolic_analyses += b.symbolic_analyses;
-  a.solves += b.solves;
-  a.cg_iterations += b.cg_iterations;
-  // Of the last matrix: b's, unless b (a resumed process) has assembled none yet.
-  if (b.matrix_non_zeros > 0) a.matrix_non_zeros = b.matrix_non_zeros;
-  if (b.factor_non_zeros > 0) a.factor_non_zeros = b.factor_non_zeros;
-  a.factorize_seconds += b.factorize_seconds;
-  a.solve_seconds += b.solve_seconds;
-  return a;
-}
-
 // What to try after a failure, by its kind.
 std::string advice_for(const std::exception& e) {
   if (dynamic_cast<const NumericalError*>(&e))

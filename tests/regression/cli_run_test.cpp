@@ -285,7 +285,10 @@ TEST(CliRun, StressControlledLubricatedRunHoldsTheStressAtEveryOutput) {
   EXPECT_NEAR(summary["shear_rate"]["mean"].get<double>(), rate, 1e-12 * rate);
   EXPECT_NEAR(summary["eta_r"]["mean"].get<double>(), 2.0 / rate, 1e-6 * 2.0 / rate);
   EXPECT_EQ(summary["force_balance"]["solver"], "cg");
-  EXPECT_GT(summary["force_balance"]["factorizations"].get<long>(), 0);
+  EXPECT_GT(summary["force_balance"]["matrix_setups"].get<long>(), 0);
+  EXPECT_GE(summary["force_balance"]["factorizations"].get<long>(), 1);  // the lagged factor
+  EXPECT_LE(summary["force_balance"]["factorizations"].get<long>(),
+            summary["force_balance"]["matrix_setups"].get<long>());
   EXPECT_NEAR(summary["final_strain"].get<double>(), 0.05, 1e-12);
   fs::remove_all(dir);
 }

@@ -4,6 +4,7 @@
 // everything a checkpoint needs to continue a run (io/checkpoint_file).
 #include <vector>
 
+#include "thicken/core/fields.hpp"
 #include "thicken/neighbours/neighbour_list.hpp"
 #include "thicken/terms/clm_friction.hpp"
 
@@ -17,6 +18,13 @@ struct FrictionEventCounts {
   long slide_to_stick = 0;  // it fell back below
   long relayouts = 0;       // spring-slot layouts rebuilt (integrator re-created)
 };
+
+constexpr auto fields(std::type_identity<FrictionEventCounts>) {
+  using S = FrictionEventCounts;
+  return std::tuple{Field{"friction_on", &S::friction_on}, Field{"friction_off", &S::friction_off},
+                    Field{"stick_to_slide", &S::stick_to_slide},
+                    Field{"slide_to_stick", &S::slide_to_stick}, Field{"relayouts", &S::relayouts}};
+}
 
 // Wall seconds spent in each part of the right-hand sides, root functions and relayouts so far.
 struct DynamicsTimeSplit {
@@ -32,6 +40,14 @@ struct DynamicsTimeSplit {
     return neighbours + pair_terms + friction + assembly + factorize + solve + events + relayout;
   }
 };
+
+constexpr auto fields(std::type_identity<DynamicsTimeSplit>) {
+  using S = DynamicsTimeSplit;
+  return std::tuple{Field{"neighbours", &S::neighbours}, Field{"pair_terms", &S::pair_terms},
+                    Field{"friction", &S::friction},     Field{"assembly", &S::assembly},
+                    Field{"factorize", &S::factorize},   Field{"solve", &S::solve},
+                    Field{"events", &S::events},         Field{"relayout", &S::relayout}};
+}
 
 struct DynamicsSnapshot {
   // The head of the ODE state: unwrapped centres (3N) and the strain.

@@ -9,6 +9,7 @@
 
 #include <Eigen/Core>
 
+#include "thicken/core/fields.hpp"
 #include "thicken/dynamics/resistance_matrix.hpp"
 
 namespace thicken {
@@ -77,9 +78,10 @@ struct ForceBalanceSettings {
 };
 
 struct ResistanceSolverStatistics {
-  long factorizations = 0;  // numeric factorisations (or preconditioner setups for cg)
-  // Pattern analyses of the direct solvers; for cg with lagged_ldlt, its refactorisations.
-  long symbolic_analyses = 0;
+  long matrix_setups = 0;     // matrices prepared for solves (factorize() calls)
+  long factorizations = 0;    // numeric factors made: one per matrix for ldlt, llt and cholmod; the
+                              // lagged factor's refreshes for cg (none with block Jacobi)
+  long pattern_analyses = 0;  // symbolic analyses of the direct solvers (a new sparsity pattern)
   long solves = 0;
   long cg_iterations = 0;            // passes over the matrix (paired solves share one pass)
   std::size_t matrix_non_zeros = 0;  // of the last matrix (full symmetric count)
@@ -87,6 +89,29 @@ struct ResistanceSolverStatistics {
   double factorize_seconds = 0.0;
   double solve_seconds = 0.0;
 };
+
+constexpr auto fields(std::type_identity<ResistanceSolverStatistics>) {
+  using S = ResistanceSolverStatistics;
+  return std::tuple{Field{"matrix_setups", &S::matrix_setups},
+                    Field{"factorizations", &S::factorizations},
+                    Field{"pattern_analyses", &S::pattern_analyses},
+                    Field{"solves", &S::solves},
+                    Field{"cg_iterations", &S::cg_iterations},
+                    Field{"matrix_non_zeros", &S::matrix_non_zeros},
+                    Field{"factor_non_zeros", &S::factor_non_zeros},
+                    Field{"factorize_seconds", &S::factorize_seconds},
+                    Field{"solve_seconds", &S::solve_seconds}};
+}
+
+// Counters and seconds add up; the sizes are of the last matrix and factor: b's, unless b (a
+// resumed process) has assembled none yet.
+inline ResistanceSolverStatistics operator+(const ResistanceSolverStatistics& a,
+                                            const ResistanceSolverStatistics& b) {
+  ResistanceSolverStatistics s = sum_of_fields(a, b);
+  s.matrix_non_zeros = b.matrix_non_zeros > 0 ? b.matrix_non_zeros : a.matrix_non_zeros;
+  s.factor_non_zeros = b.factor_non_zeros > 0 ? b.factor_non_zeros : a.factor_non_zeros;
+  return s;
+}
 
 class ResistanceSolver {
  public:

@@ -6,6 +6,7 @@
 #include <memory>
 #include <span>
 
+#include "thicken/core/fields.hpp"
 #include "thicken/integrate/integrator_settings.hpp"
 #include "thicken/integrate/ode_system.hpp"
 
@@ -23,6 +24,25 @@ struct IntegratorStatistics {
   long roots_found = 0;  // steps that ended at a located root or past a step-end one
   long restarts = 0;     // CVodeReInit calls and re-creations
 };
+
+constexpr auto fields(std::type_identity<IntegratorStatistics>) {
+  using S = IntegratorStatistics;
+  return std::tuple{Field{"steps", &S::steps},
+                    Field{"rhs_evals", &S::rhs_evals},
+                    Field{"linear_rhs_evals", &S::linear_rhs_evals},
+                    Field{"error_test_failures", &S::error_test_failures},
+                    Field{"nonlinear_iterations", &S::nonlinear_iterations},
+                    Field{"nonlinear_failures", &S::nonlinear_failures},
+                    Field{"linear_iterations", &S::linear_iterations},
+                    Field{"root_evals", &S::root_evals},
+                    Field{"roots_found", &S::roots_found},
+                    Field{"restarts", &S::restarts}};
+}
+
+inline IntegratorStatistics operator+(const IntegratorStatistics& a,
+                                      const IntegratorStatistics& b) {
+  return sum_of_fields(a, b);
+}
 
 class Integrator {
  public:

@@ -77,7 +77,7 @@ TEST(BlockLdlt, AsLaggedPreconditionerItIsReusedWhileItWorksAndRefreshedWhenItDo
   solver->solve(b, x);
   EXPECT_LT((dense(m0) * x - b).norm(), 1e-8 * b.norm());
   EXPECT_LE(solver->statistics().cg_iterations, 1);  // the fresh factor is the inverse
-  EXPECT_EQ(solver->statistics().symbolic_analyses, 1);
+  EXPECT_EQ(solver->statistics().factorizations, 1);
 
   // Every particle moved at random by up to 1e-4 a (more than a step moves close pairs relative
   // to each other): the old factor still does it, in a few iterations, without refactorising.
@@ -86,7 +86,7 @@ TEST(BlockLdlt, AsLaggedPreconditionerItIsReusedWhileItWorksAndRefreshedWhenItDo
   solver->solve(b, x);
   EXPECT_LT((dense(m1) * x - b).norm(), 1e-8 * b.norm());
   EXPECT_LE(solver->statistics().cg_iterations, 1 + 10);
-  EXPECT_EQ(solver->statistics().symbolic_analyses, 1);
+  EXPECT_EQ(solver->statistics().factorizations, 1);
 
   // Another configuration: correct still, but slow, so the next matrix is factorised afresh.
   const ResistanceMatrix m2 = assemble(dense_configuration(150, 0.5, 6), 0.2);
@@ -96,11 +96,11 @@ TEST(BlockLdlt, AsLaggedPreconditionerItIsReusedWhileItWorksAndRefreshedWhenItDo
   EXPECT_LT((dense(m2) * x - b).norm(), 1e-8 * b.norm());
   EXPECT_GT(solver->statistics().cg_iterations - before, 10);
   solver->factorize(m2);
-  EXPECT_EQ(solver->statistics().symbolic_analyses, 2);
+  EXPECT_EQ(solver->statistics().factorizations, 2);
   // forget_history drops the factor: a resumed run refactorises where the original did.
   solver->forget_history();
   solver->factorize(m2);
-  EXPECT_EQ(solver->statistics().symbolic_analyses, 3);
+  EXPECT_EQ(solver->statistics().factorizations, 3);
 }
 
 // Rent or buy: a factor that has gone stale is kept until the iterations beyond one per solve
@@ -126,7 +126,7 @@ TEST(BlockLdlt, AsLaggedPreconditionerItIsRefreshedOnceItsStalenessHasCostTwoFac
     solver->solve(Eigen::VectorXd::Random(6 * 150), x);
   }
   EXPECT_LE(solver->statistics().cg_iterations, 50);
-  EXPECT_EQ(solver->statistics().symbolic_analyses, 1);
+  EXPECT_EQ(solver->statistics().factorizations, 1);
 
   // Drifted by 1e-3 a: a few iterations per solve, refreshed at the first factorize after the
   // excess reaches the budget, and not before.
@@ -135,7 +135,7 @@ TEST(BlockLdlt, AsLaggedPreconditionerItIsRefreshedOnceItsStalenessHasCostTwoFac
   int solves = 0;
   while (excess < budget) {
     solver->factorize(m1);
-    ASSERT_EQ(solver->statistics().symbolic_analyses, 1) << "refreshed early, after " << solves;
+    ASSERT_EQ(solver->statistics().factorizations, 1) << "refreshed early, after " << solves;
     const long before = solver->statistics().cg_iterations;
     const Eigen::VectorXd b = Eigen::VectorXd::Random(6 * 150);
     solver->solve(b, x);
@@ -145,7 +145,7 @@ TEST(BlockLdlt, AsLaggedPreconditionerItIsRefreshedOnceItsStalenessHasCostTwoFac
   }
   EXPECT_GT(solves, 2);  // it took several stale solves to pay for two factorisations
   solver->factorize(m1);
-  EXPECT_EQ(solver->statistics().symbolic_analyses, 2);
+  EXPECT_EQ(solver->statistics().factorizations, 2);
   const long before = solver->statistics().cg_iterations;
   solver->solve(Eigen::VectorXd::Random(6 * 150), x);
   EXPECT_LE(solver->statistics().cg_iterations - before, 1);  // fresh again

@@ -5,13 +5,16 @@
 
 #include <unistd.h>
 
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "support/cli_runner.hpp"
 #include "thicken/core/error.hpp"
+#include "thicken/io/statistics_json.hpp"
 
 namespace thicken {
 namespace {
@@ -84,6 +87,89 @@ TEST(CheckpointFile, RoundTripsEveryFieldExactly) {
   EXPECT_EQ(d.wall_seconds, 1.75);
   EXPECT_EQ(d.timeseries_bytes, 4096u);
   EXPECT_FALSE(d.complete);
+}
+
+// Distinct values in every field a statistics struct declares (core/fields.hpp).
+template <class S>
+S numbered(double start) {
+  S s;
+  double v = start;
+  for_each_field<S>([&](const auto& field) {
+    using T = std::remove_reference_t<decltype(s.*field.member)>;
+    s.*field.member = static_cast<T>(v);
+    v += 1.0;
+  });
+  return s;
+}
+
+template <class S>
+void expect_same_fields(const S& a, const S& b) {
+  for_each_field<S>(
+      [&](const auto& field) { EXPECT_EQ(a.*field.member, b.*field.member) << field.name; });
+}
+
+TEST(CheckpointFile, RoundTripsEveryDeclaredCounter) {
+  Checkpoint c = example();
+  c.integrator = numbered<IntegratorStatistics>(1);
+  c.force_balance = numbered<ResistanceSolverStatistics>(101);
+  c.dynamics.events = numbered<FrictionEventCounts>(201);
+  c.dynamics.time_split = numbered<DynamicsTimeSplit>(301.5);
+  const Checkpoint d = decode_checkpoint(encode_checkpoint(c), "test");
+  expect_same_fields(d.integrator, c.integrator);
+  expect_same_fields(d.force_balance, c.force_balance);
+  expect_same_fields(d.dynamics.events, c.dynamics.events);
+  expect_same_fields(d.dynamics.time_split, c.dynamics.time_split);
+}
+
+TEST(CheckpointFile, SumsAddCountersAndKeepTheLastMatrixSize) {
+  const auto a = numbered<ResistanceSolverStatistics>(1);
+  auto b = numbered<ResistanceSolverStatistics>(20);
+  const auto s = a + b;
+  EXPECT_EQ(s.matrix_setups, a.matrix_setups + b.matrix_setups);
+  EXPECT_EQ(s.solve_seconds, a.solve_seconds + b.solve_seconds);
+  EXPECT_EQ(s.matrix_non_zeros, b.matrix_non_zeros);
+  b.matrix_non_zeros = 0;  // a resumed process that has assembled nothing yet
+  EXPECT_EQ((a + b).matrix_non_zeros, a.matrix_non_zeros);
+  const auto i = numbered<IntegratorStatistics>(1) + numbered<IntegratorStatistics>(10);
+  EXPECT_EQ(i.steps, 11);
+  EXPECT_EQ(i.restarts, 10 + 19);
+}
+
+// c encoded as the format before matrix_setups wrote it: matrix setups in "factorizations", and
+// in "symbolic_analyses" the direct solvers' pattern analyses or cg's factors.
+std::string with_older_solver_counters(const Checkpoint& c, long setups, long symbolic) {
+  const std::string bytes = encode_checkpoint(c);
+  std::size_t body = 0;
+  for (int line = 0; line < 4; ++line) body = bytes.find('\n', body) + 1;
+  auto doc = nlohmann::json::from_cbor(bytes.substr(body));
+  auto& fb = doc["driver"]["force_balance"];
+  for (const char* key : {"matrix_setups", "factorizations", "pattern_analyses"}) fb.erase(key);
+  fb["factorizations"] = setups;
+  fb["symbolic_analyses"] = symbolic;
+  const auto cbor = nlohmann::json::to_cbor(doc);
+  const std::string data(cbor.begin(), cbor.end());
+  std::uint64_t h = 0xcbf29ce484222325ULL;  // FNV-1a, as the header's checksum
+  for (const char ch : data) h = (h ^ static_cast<unsigned char>(ch)) * 0x100000001b3ULL;
+  char digits[17];
+  std::snprintf(digits, sizeof digits, "%016llx", static_cast<unsigned long long>(h));
+  return "thicken checkpoint\nformat 1\nbytes " + std::to_string(data.size()) + "\nfnv1a64 " +
+         digits + "\n" + data;
+}
+
+TEST(CheckpointFile, ReadsTheSolverCountersOfAnOlderCheckpoint) {
+  Checkpoint c = example();
+  c.force_balance.solves = 40;
+  c.force_balance.cg_iterations = 99;  // a cg run: symbolic_analyses counted its factors
+  Checkpoint d = decode_checkpoint(with_older_solver_counters(c, 30, 4), "cg");
+  EXPECT_EQ(d.force_balance.matrix_setups, 30);
+  EXPECT_EQ(d.force_balance.factorizations, 4);
+  EXPECT_EQ(d.force_balance.pattern_analyses, 0);
+  EXPECT_EQ(d.force_balance.solves, 40);
+  c.force_balance.cg_iterations = 0;  // a direct solver: one factor per setup
+  d = decode_checkpoint(with_older_solver_counters(c, 30, 2), "ldlt");
+  EXPECT_EQ(d.force_balance.matrix_setups, 30);
+  EXPECT_EQ(d.force_balance.factorizations, 30);
+  EXPECT_EQ(d.force_balance.pattern_analyses, 2);
 }
 
 std::string refusal(const std::string& bytes) {
