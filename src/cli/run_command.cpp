@@ -77,21 +77,17 @@ double nan_fault_strain() {
 #endif
 }
 
-void print_summary(const nlohmann::json& summary, const std::filesystem::path& out) {
+void print_summary(const RunSummary& summary, const std::filesystem::path& out) {
   const auto dir = std::filesystem::absolute(out).lexically_normal();
   std::cout << "results in " << dir.string() << ": timeseries.csv, summary.json, final.xyz\n";
-  if (summary.contains("eta_r") && summary["eta_r"]["mean"].is_number())
-    std::cout << "eta_r = " << summary["eta_r"]["mean"].get<double>() << " (steady-state mean), "
-              << summary["wall_seconds"].get<double>() << " s\n";
-  const auto& steady = summary["steady_state"];
-  for (const char* column : {"eta_r", "f"}) {
-    if (!steady.contains(column) || steady[column]["steady"].get<bool>()) continue;
-    const auto& c = steady[column];
+  if (const double eta = summary.mean("eta_r"); std::isfinite(eta))
+    std::cout << "eta_r = " << eta << " (steady-state mean), " << summary.wall_seconds << " s\n";
+  for (const auto& [column, c] : summary.steady_checks) {
+    if (c.steady) continue;
     std::cerr << "thicken: warning: " << column << " is not steady over the averaging window";
-    if (c["drift_error"].is_number())
-      std::cerr << " (its halves' means " << c["first_half"].get<double>() << " and "
-                << c["second_half"].get<double>() << " differ by more than 3 errors, "
-                << c["drift_error"].get<double>() << ")";
+    if (std::isfinite(c.drift_error))
+      std::cerr << " (its halves' means " << c.first_half << " and " << c.second_half
+                << " differ by more than 3 errors, " << c.drift_error << ")";
     else
       std::cerr << " (too few samples in the window to tell)";
     std::cerr << "; lengthen [run] strain or move average_from later\n";
@@ -201,7 +197,7 @@ int run_command(const RunArguments& args) {
   }
 
   install_stop_handlers();
-  nlohmann::json summary;
+  RunSummary summary;
   if (checkpoint && checkpoint->complete) {
     // Nothing is left to integrate: the run only finishes again, with this version's analysis.
     std::cerr << "thicken: rewriting the summary of " << out.string() << '\n';
@@ -226,25 +222,23 @@ int run_command(const RunArguments& args) {
               << initial.box.edge() << ", shearing by " << setup->strain << '\n';
     summary = run_simulation(*setup, initial, options, initial_report);
   }
-  if (summary["status"] == "stopped") {
+  if (summary.status == RunStatus::stopped) {
     // A stop writes no checkpoint (Run::loop): the resume goes on from the last periodic one.
-    const auto& last = summary["checkpoints"]["last_strain"];
     std::cerr << "\nthicken: stopped by signal " << stop_signal << " at strain "
-              << summary["final_strain"].get<double>();
-    if (last.is_number())
+              << summary.final_strain;
+    if (summary.last_checkpoint_strain)
       std::cerr << "; resume with: thicken run --resume " << out.string()
-                << " (it goes on from the checkpoint at strain " << last.get<double>()
+                << " (it goes on from the checkpoint at strain " << *summary.last_checkpoint_strain
                 << " and repeats the uninterrupted run exactly)\n";
     else
       std::cerr << ", before its first checkpoint: nothing to resume; run it again with --force\n";
     return 128 + static_cast<int>(stop_signal);
   }
-  if (summary["status"] == "jammed") {
-    const auto& j = summary["jammed"];
-    std::cerr << "thicken: shear-jammed at strain " << j["strain"].get<double>()
-              << ": in a time t = " << j["time_since_last_output"].get<double>()
-              << " the strain grew by only " << j["strain_since_last_output"].get<double>()
-              << " (eta_r > " << setup->output.jammed_viscosity
+  if (summary.status == RunStatus::jammed && summary.jammed) {
+    const JamReport& j = *summary.jammed;
+    std::cerr << "thicken: shear-jammed at strain " << j.strain
+              << ": in a time t = " << j.time_since_last_output << " the strain grew by only "
+              << j.strain_since_last_output << " (eta_r > " << setup->output.jammed_viscosity
               << ", run.jammed_viscosity). Under stress control the suspension has stopped "
                  "flowing: it is past (frictional) jamming at this volume fraction and stress. "
                  "Results so far are in "

@@ -81,14 +81,18 @@ pid_t start_run(const SweepPlan& plan, const SweepRun& run, const std::filesyste
 }
 
 std::string summary_line(const SweepPlan& plan, const SweepRun& run) {
-  std::ifstream in(plan.run_directory(run) / "summary.json");
-  const auto s = nlohmann::json::parse(in, nullptr, false);
-  if (s.is_discarded() || !s.contains("eta_r")) return "";
+  RunSummary s;
+  try {
+    s = read_run_summary(plan.run_directory(run) / "summary.json");
+  } catch (const InputError&) {
+    return "";
+  }
+  if (!s.means.count("eta_r")) return "";
   std::ostringstream o;
-  if (s["eta_r"]["mean"].is_number()) o << "eta_r = " << s["eta_r"]["mean"].get<double>();
-  if (s.contains("f") && s["f"]["mean"].is_number()) o << ", f = " << s["f"]["mean"].get<double>();
-  if (s.contains("wall_seconds")) o << ", " << s["wall_seconds"].get<double>() << " s";
-  if (s.contains("steady_state") && !s["steady_state"].value("steady", true)) o << " (not steady)";
+  if (std::isfinite(s.mean("eta_r"))) o << "eta_r = " << s.mean("eta_r");
+  if (std::isfinite(s.mean("f"))) o << ", f = " << s.mean("f");
+  if (std::isfinite(s.wall_seconds)) o << ", " << s.wall_seconds << " s";
+  if (!s.steady) o << " (not steady)";
   return o.str();
 }
 

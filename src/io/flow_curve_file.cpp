@@ -13,15 +13,16 @@
 namespace thicken {
 namespace {
 
-std::string cell(const nlohmann::json& j) {
-  if (j.is_number()) return exact_text(j.get<double>());
-  return "";
+// A number's cell: empty for one the run did not measure.
+std::string cell(double x) {
+  return std::isfinite(x) ? exact_text(x) : std::string();
 }
 
 // The mean and sem of one observable in a summary, as two cells.
-std::string mean_and_sem(const nlohmann::json& summary, const std::string& key) {
-  if (!summary.contains(key) || !summary[key].is_object()) return ",";
-  return cell(summary[key]["mean"]) + "," + cell(summary[key]["sem"]);
+std::string mean_and_sem(const RunSummary& summary, const std::string& key) {
+  const auto it = summary.means.find(key);
+  if (it == summary.means.end()) return ",";
+  return cell(it->second.mean) + "," + cell(it->second.sem);
 }
 
 // The whole file, or an InputError naming it.
@@ -48,24 +49,15 @@ void write_flow_curve(const std::filesystem::path& path, const std::vector<FlowC
     for (const auto& name : flow_curve_observables()) out << ',' << name << ',' << name << "_sem";
     out << ",steady,wall_seconds\n";
     for (const auto& r : rows) {
-      const auto& s = r.summary;
-      const auto& scene = s["scene"];
-      const auto& control = scene["control"];
-      // A run started from a file has no generator keys: its composition is the file's.
-      const auto& particles = scene["particles"].contains("small_fraction")
-                                  ? scene["particles"]
-                                  : s.value("initial_configuration", nlohmann::json::object());
-      const bool stress = control.value("mode", "") == "stress";
-      out << r.run << ',' << (stress ? "stress" : "rate") << ','
-          << cell(control[stress ? "shear_stress" : "shear_rate"]) << ','
-          << cell(particles.value("small_fraction", nlohmann::json())) << ','
-          << cell(particles.value("volume_fraction", nlohmann::json())) << ','
-          << cell(particles.value("seed", nlohmann::json()));
+      const RunSummary& s = r.summary;
+      const RunControl control = control_of(s);
+      const RunComposition composition = composition_of(s);
+      out << r.run << ',' << (control.mode == "stress" ? "stress" : "rate") << ','
+          << cell(control.value) << ',' << cell(composition.small_fraction) << ','
+          << cell(composition.volume_fraction) << ',' << cell(composition.seed);
       for (const auto& name : flow_curve_observables())
         out << ',' << mean_and_sem(s, name == "sigma" ? "sigma_xz" : name);
-      const bool steady = s.contains("steady_state") && s["steady_state"].value("steady", false);
-      out << ',' << (steady ? 1 : 0) << ',' << cell(s.value("wall_seconds", nlohmann::json()))
-          << '\n';
+      out << ',' << (s.steady ? 1 : 0) << ',' << cell(s.wall_seconds) << '\n';
     }
     if (!out) throw Error("writing " + tmp.string() + " failed (disk full?)");
   }

@@ -150,13 +150,6 @@ bool is_averaged(const std::string& column) {
   return is_sampled(column) && column != "strain" && column != "time";
 }
 
-nlohmann::json force_balance_json(const ResistanceSolverStatistics& s,
-                                  const ForceBalanceSettings& settings) {
-  nlohmann::json j = to_json(s);
-  j["solver"] = linear_solver_name(settings.solver);
-  return j;
-}
-
 }  // namespace
 
 namespace {
@@ -354,7 +347,7 @@ class Run {
     progress_.strain_at_start = done;
   }
 
-  nlohmann::json execute() {
+  RunSummary execute() {
     if (rewrite_) {  // nothing to integrate, no checkpoint
       samples_from_timeseries();
       return finish(RunStatus::complete);
@@ -527,12 +520,9 @@ class Run {
     const double sheared = strain - output_strain(k_ - 1);
     if (stress->shear_stress * elapsed < setup_.output.jammed_viscosity * setup_.output.interval)
       return false;
-    jam_ = {{"strain", strain},
-            {"time", t},
-            {"strain_since_last_output", sheared},
-            {"time_since_last_output", elapsed},
-            {"eta_r_at_least", sheared > 0.0 ? stress->shear_stress * elapsed / sheared
-                                             : std::numeric_limits<double>::infinity()}};
+    jam_ = JamReport{strain, t, sheared, elapsed,
+                     sheared > 0.0 ? stress->shear_stress * elapsed / sheared
+                                   : std::numeric_limits<double>::infinity()};
     return true;
   }
 
@@ -601,7 +591,7 @@ class Run {
     checkpoint_strain_ = system_.strain(y);
   }
 
-  nlohmann::json fail(const std::exception& e) {
+  RunSummary fail(const std::exception& e) {
     const double strain = good_y_.empty() ? strain0_ : system_.strain(good_y_);
     std::string message = "run failed after strain " + number_text(strain) +
                           " (t = " + number_text(good_y_.empty() ? 0.0 : good_t_) +
@@ -638,10 +628,7 @@ class Run {
       advice.replace(resume, std::string::npos,
                      "then start the run again with --force (there is no checkpoint to resume "
                      "from)");
-    failure_ = {{"error", e.what()},
-                {"strain", strain},
-                {"advice", advice},
-                {"checkpoint", checkpoint_note}};
+    failure_ = RunFailureReport{e.what(), strain, advice, checkpoint_note};
     try {
       finish(RunStatus::failed);
     } catch (const std::exception& f) {
@@ -684,84 +671,64 @@ class Run {
                     : std::numeric_limits<double>::quiet_NaN();
   }
 
-  nlohmann::json finish(RunStatus status) {
+  RunSummary finish(RunStatus status) {
     const double final_strain = status == RunStatus::complete ? system_.strain(y_)
                                 : good_y_.empty()             ? strain0_
                                                               : system_.strain(good_y_);
     if (status == RunStatus::complete)
       write_configuration_file(dir_ / "final.xyz", system_.configuration(t_last_output_, y_));
-    nlohmann::json summary;
-    summary["status"] = std::string(run_status_name(status));
-    if (status == RunStatus::failed) summary["failure"] = failure_;
-    if (status == RunStatus::jammed) summary["jammed"] = jam_;
-    summary["version"] = std::string(version());
-    summary["scene"] = to_json(setup_);
-    summary["initial_configuration"] = initial_report_;
-    summary["averaging_window"] = {
-        {"from", setup_.average.from},
-        {"to", setup_.average.to},
-        {"measured_from", "start of this run"},
-        {"samples", window_samples_.count("sigma_xz") ? window_samples_.at("sigma_xz").size() : 0}};
+    RunSummary s;
+    s.status = status;
+    if (status == RunStatus::failed) s.failure = failure_;
+    if (status == RunStatus::jammed) s.jammed = jam_;
+    s.version = std::string(version());
+    s.scene = to_json(setup_);
+    s.initial_configuration = initial_report_;
+    s.window_from = setup_.average.from;
+    s.window_to = setup_.average.to;
+    s.window_samples =
+        window_samples_.count("sigma_xz") ? window_samples_.at("sigma_xz").size() : 0;
     const auto series = window_series();
     for (const auto& [column, values] : series) {
       if (!is_averaged(column)) continue;
       const MeanWithError m = block_average(values);
-      summary[column] = {{"mean", m.mean},
-                         {"sem", std::isnan(m.sem) ? nlohmann::json() : nlohmann::json(m.sem)}};
+      s.means[column] = {m.mean, m.sem};
     }
     if (const double rate = window_mean_shear_rate(); std::isfinite(rate))
-      summary["shear_rate"]["mean"] = rate;
+      s.means["shear_rate"].mean = rate;
     // Steady state (M9): the halves of the window must agree for the viscosity and f.
-    nlohmann::json steady = {{"tolerance_errors", 3.0}, {"steady", true}};
     for (const char* column : {"eta_r", "f"}) {
       const auto it = series.find(column);
       if (it == series.end()) continue;
       const SteadyStateCheck c = check_steady_state(it->second);
-      auto number = [](double x) {
-        return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json();
-      };
-      steady[column] = {{"first_half", number(c.first_half.mean)},
-                        {"second_half", number(c.second_half.mean)},
-                        {"drift", number(c.drift)},
-                        {"drift_error", number(c.drift_error)},
-                        {"steady", c.steady}};
-      steady["steady"] = steady["steady"].get<bool>() && c.steady;
+      s.steady_checks[column] = {c.first_half.mean, c.second_half.mean, c.drift, c.drift_error,
+                                 c.steady};
+      s.steady = s.steady && c.steady;
     }
-    summary["steady_state"] = steady;
-    const auto stats = statistics();
-    summary["solver"] = to_json(stats);
-    summary["solver"]["method"] = integration_method_name(setup_.integrator.method);
-    if (const auto* ls = system_.solver_statistics())
-      summary["force_balance"] = force_balance_json(solver_before_ + *ls, setup_.force_balance);
-    summary["neighbour_builds"] = system_.neighbour_builds() + neighbour_builds_offset_;
-    const double wall = wall_seconds();
-    {
-      const auto& t = system_.time_split();
-      summary["time_split"] = to_json(t);
-      summary["time_split"]["checkpoints"] = checkpoint_seconds_;
-      summary["time_split"]["integrator_and_outputs"] = wall - t.total() - checkpoint_seconds_;
+    s.solver = statistics();
+    s.method = std::string(integration_method_name(setup_.integrator.method));
+    if (const auto* ls = system_.solver_statistics()) {
+      s.force_balance = solver_before_ + *ls;
+      s.linear_solver = std::string(linear_solver_name(setup_.force_balance.solver));
     }
-    if (system_.has_friction()) {
-      auto& ev = summary["events"] = to_json(system_.events());
-      ev["restarts"] = stats.restarts;
-      ev["root_function_evals"] = stats.root_evals;
-    }
-    summary["checkpoints"] = {
-        {"written_by_this_process", checkpoints_},
-        {"last_strain", std::isfinite(checkpoint_strain_) ? nlohmann::json(checkpoint_strain_)
-                                                          : nlohmann::json(nullptr)},
-        {"interval", setup_.output.checkpoint_interval},
-        {"write_seconds", checkpoint_seconds_}};
-    summary["final_strain"] = final_strain;
-    summary["final_time"] = status == RunStatus::complete ? t_last_output_ : good_t_;
-    summary["wall_seconds"] = wall;
+    s.neighbour_builds = system_.neighbour_builds() + neighbour_builds_offset_;
+    s.wall_seconds = wall_seconds();
+    s.time_split = system_.time_split();
+    s.checkpoint_seconds = checkpoint_seconds_;
+    s.integrator_and_outputs_seconds = s.wall_seconds - s.time_split.total() - checkpoint_seconds_;
+    if (system_.has_friction()) s.events = system_.events();
+    s.checkpoints_written = checkpoints_;
+    if (std::isfinite(checkpoint_strain_)) s.last_checkpoint_strain = checkpoint_strain_;
+    s.checkpoint_interval = setup_.output.checkpoint_interval;
+    s.final_strain = final_strain;
+    s.final_time = status == RunStatus::complete ? t_last_output_ : good_t_;
     if (status == RunStatus::complete) {
       progress_.strain_done = setup_.strain;
       progress_.wall_seconds = seconds_since(wall0_);
       if (options_.progress) options_.progress(progress_);
     }
-    write_atomically(dir_ / "summary.json", summary.dump(2) + '\n');
-    return summary;
+    write_atomically(dir_ / "summary.json", to_json(s).dump(2) + '\n');
+    return s;
   }
 
   const RunSetup& setup_;
@@ -795,8 +762,8 @@ class Run {
   bool fresh_ = false;  // a new run, not a resumed one
   bool stopped_ = false;
   bool jammed_ = false;
-  nlohmann::json jam_;
-  nlohmann::json failure_;
+  JamReport jam_;
+  RunFailureReport failure_;
   long checkpoints_ = 0;
   double checkpoint_seconds_ = 0.0;
   double checkpoint_strain_ = std::numeric_limits<double>::quiet_NaN();
@@ -804,35 +771,21 @@ class Run {
 
 }  // namespace
 
-std::string_view run_status_name(RunStatus status) {
-  switch (status) {
-    case RunStatus::complete:
-      return "complete";
-    case RunStatus::stopped:
-      return "stopped";
-    case RunStatus::failed:
-      return "failed";
-    case RunStatus::jammed:
-      return "jammed";
-  }
-  return "?";
-}
-
-nlohmann::json run_simulation(const RunSetup& setup, const Configuration& initial,
-                              const RunOptions& options, const nlohmann::json& initial_report) {
+RunSummary run_simulation(const RunSetup& setup, const Configuration& initial,
+                          const RunOptions& options, const nlohmann::json& initial_report) {
   Run run(setup, initial, options, initial_report);
   return run.execute();
 }
 
-nlohmann::json resume_simulation(const RunSetup& setup, const Checkpoint& checkpoint,
-                                 const RunOptions& options) {
+RunSummary resume_simulation(const RunSetup& setup, const Checkpoint& checkpoint,
+                             const RunOptions& options) {
   check_outputs_are_the_checkpoints(options.output_directory, checkpoint);
   Run run(setup, checkpoint, options);
   return run.execute();
 }
 
-nlohmann::json rewrite_summary(const RunSetup& setup, const Checkpoint& checkpoint,
-                               const RunOptions& options) {
+RunSummary rewrite_summary(const RunSetup& setup, const Checkpoint& checkpoint,
+                           const RunOptions& options) {
   check_outputs_are_the_checkpoints(options.output_directory, checkpoint);
   if (!checkpoint.complete) throw Error("rewrite_summary: the checkpoint is not of a complete run");
   Run run(setup, checkpoint, options, true);

@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "thicken/core/error.hpp"
+#include "thicken/io/run_summary.hpp"
 
 namespace thicken {
 namespace {
@@ -44,12 +45,12 @@ void make_directories(const SweepPlan& plan) {
 }  // namespace
 
 bool run_is_complete(const SweepPlan& plan, const SweepRun& run) {
-  std::ifstream in(plan.run_directory(run) / "summary.json");
-  if (!in) return false;
+  const auto path = plan.run_directory(run) / "summary.json";
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) return false;
   try {
-    const auto j = nlohmann::json::parse(in);
-    return j.value("status", "") == "complete";
-  } catch (const nlohmann::json::exception&) {
+    return read_run_summary(path).status == RunStatus::complete;
+  } catch (const InputError&) {
     return false;
   }
 }
@@ -73,8 +74,7 @@ void collect_flow_curve(const SweepPlan& plan, std::vector<std::string>& missing
       missing.push_back(r.name);
       continue;
     }
-    std::ifstream in(plan.run_directory(r) / "summary.json");
-    rows.push_back({r.name, nlohmann::json::parse(in)});
+    rows.push_back({r.name, read_run_summary(plan.run_directory(r) / "summary.json")});
   }
   write_flow_curve(plan.directory / "flowcurve.csv", rows);
 }

@@ -51,10 +51,10 @@ TEST(GoldenRegression, AFrictionalLubricatedSceneKeepsItsViscosityContactsAndPos
   RunOptions options;
   options.output_directory = dir;
   const auto summary = run_simulation(setup, make_initial_configuration(setup, nullptr), options);
-  ASSERT_EQ(summary["status"], "complete");
-  EXPECT_NEAR(summary["eta_r"]["mean"].get<double>(), 33.230044074629156, 2e-5 * 33.23);
-  EXPECT_NEAR(summary["f"]["mean"].get<double>(), 0.6638987239855634, 5e-3);
-  EXPECT_NEAR(summary["Z"]["mean"].get<double>(), 1.0966666666666667, 5e-3);
+  ASSERT_EQ(summary.status, RunStatus::complete);
+  EXPECT_NEAR(summary.mean("eta_r"), 33.230044074629156, 2e-5 * 33.23);
+  EXPECT_NEAR(summary.mean("f"), 0.6638987239855634, 5e-3);
+  EXPECT_NEAR(summary.mean("Z"), 1.0966666666666667, 5e-3);
 
   const Configuration got = read_configuration_file(dir / "final.xyz");
   const Configuration pinned =

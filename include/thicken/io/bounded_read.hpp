@@ -11,6 +11,7 @@ namespace thicken {
 // Size limits per kind of input (bytes).
 inline constexpr std::uintmax_t kSceneFileLimit = 1u << 20;            // scenes and sweeps: KBs
 inline constexpr std::uintmax_t kTableFileLimit = 256u << 20;          // flow curves, CSVs
+inline constexpr std::uintmax_t kSummaryFileLimit = 16u << 20;         // summary.json: KBs
 inline constexpr std::uintmax_t kConfigurationFileLimit = 4ull << 30;  // ~1e7 particles
 inline constexpr std::uintmax_t kCheckpointFileLimit = 4ull << 30;
 

@@ -11,13 +11,14 @@
 
 #include <nlohmann/json.hpp>
 
+#include "thicken/io/run_summary.hpp"
 #include "thicken/rheology/flow_curve.hpp"
 
 namespace thicken {
 
 struct FlowCurveRow {
   std::string run;
-  nlohmann::json summary;  // the run's summary.json
+  RunSummary summary;  // the run's summary.json
 };
 
 // The observables of the table, in column order (each followed by its _sem column).

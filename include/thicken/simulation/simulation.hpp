@@ -11,6 +11,7 @@
 
 #include "thicken/core/error.hpp"
 #include "thicken/io/checkpoint_file.hpp"
+#include "thicken/io/run_summary.hpp"
 #include "thicken/io/scene_file.hpp"
 #include "thicken/scene/configuration.hpp"
 
@@ -36,13 +37,6 @@ Configuration make_initial_configuration(const RunSetup& setup, nlohmann::json* 
 // scene's neighbour cutoff, before any particle is placed. make_initial_configuration calls it;
 // a sweep calls it for every run before any runs.
 void check_box_holds_neighbours(const RunSetup& setup);
-
-// How a run ended (summary.json "status"): sheared by its whole strain, stopped on request
-// (a signal) with a checkpoint to resume from, failed with a checkpoint of its last good state, or
-// shear-jammed (stress control: the strain stopped advancing, [run] jammed_viscosity).
-// Under stress control a suspension past frictional jamming stops flowing: status "jammed".
-enum class RunStatus { complete, stopped, failed, jammed };
-std::string_view run_status_name(RunStatus status);
 
 struct RunOptions {
   std::filesystem::path output_directory;
@@ -70,18 +64,18 @@ class RunFailure : public Error {
 // request and on a failure. At each periodic checkpoint the integrator, neighbour list, spring
 // layout and solver warm starts start afresh, exactly as a resumed run does, so that a run
 // resumed from any checkpoint repeats the uninterrupted one to round-off.
-nlohmann::json run_simulation(const RunSetup& setup, const Configuration& initial,
-                              const RunOptions& options, const nlohmann::json& initial_report = {});
+RunSummary run_simulation(const RunSetup& setup, const Configuration& initial,
+                          const RunOptions& options, const nlohmann::json& initial_report = {});
 
 // Continues a run from a checkpoint of it (setup parsed from checkpoint.scene_text), appending to
 // the outputs in options.output_directory after cutting them back to the checkpoint.
-nlohmann::json resume_simulation(const RunSetup& setup, const Checkpoint& checkpoint,
-                                 const RunOptions& options);
+RunSummary resume_simulation(const RunSetup& setup, const Checkpoint& checkpoint,
+                             const RunOptions& options);
 
 // The summary of a complete run recomputed, integrating nothing: the window's samples read back
 // from its timeseries.csv, the state and counters from its final checkpoint, and this version's
 // analysis applied. Counters are the run's own (the restore adds no restart or neighbour build).
-nlohmann::json rewrite_summary(const RunSetup& setup, const Checkpoint& checkpoint,
-                               const RunOptions& options);
+RunSummary rewrite_summary(const RunSetup& setup, const Checkpoint& checkpoint,
+                           const RunOptions& options);
 
 }  // namespace thicken

@@ -71,6 +71,7 @@ TEST(FlowCurveFile, ValuesOutsideTheirRangeAreRefusedWithTheirColumn) {
 // summary's initial_configuration, and it reads back as a point of that composition.
 TEST(FlowCurveFile, ARunFromAFileTakesItsCompositionFromTheStart) {
   nlohmann::json summary = {
+      {"status", "complete"},
       {"scene",
        {{"control", {{"mode", "stress"}, {"shear_stress", 2.0}}},
         {"particles", {{"file", "start.xyz"}}}}},
@@ -79,7 +80,7 @@ TEST(FlowCurveFile, ARunFromAFileTakesItsCompositionFromTheStart) {
       {"eta_r", {{"mean", 50.0}, {"sem", 1.0}}},
       {"f", {{"mean", 0.3}, {"sem", 0.01}}}};
   const auto path = std::filesystem::temp_directory_path() / "thicken_flowcurve_from_file.csv";
-  write_flow_curve(path, {{"stress2", summary}});
+  write_flow_curve(path, {{"stress2", run_summary_from_json(summary)}});
   const auto points = read_flow_curve(path);
   std::filesystem::remove(path);
   ASSERT_EQ(points.size(), 1u);

@@ -44,14 +44,14 @@ TEST(StopRequest, IsSeenAtEveryOutputWithinALongStep) {
   int polls = 0;
   options.stop_requested = [&polls] { return ++polls > 3; };
   const auto summary = run_simulation(setup, make_initial_configuration(setup, nullptr), options);
-  EXPECT_EQ(summary["status"], "stopped");
+  EXPECT_EQ(summary.status, RunStatus::stopped);
   // The first row (strain 0) and one per poll: at most five of the run's 10 001.
   EXPECT_LE(rows_of(dir / "timeseries.csv"), 5);
   EXPECT_GE(rows_of(dir / "timeseries.csv"), 2);
   // Stopped before its first periodic checkpoint (strain 0.1): a stop writes none of its own,
   // so there is nothing to resume, and the summary says so.
   EXPECT_FALSE(std::filesystem::exists(dir / "checkpoint.bin"));
-  EXPECT_TRUE(summary["checkpoints"]["last_strain"].is_null()) << summary["checkpoints"];
+  EXPECT_FALSE(summary.last_checkpoint_strain) << *summary.last_checkpoint_strain;
   std::filesystem::remove_all(dir);
 }
 
