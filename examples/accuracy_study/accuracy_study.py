@@ -13,7 +13,7 @@
    the restart policies, and the fixed-step baseline (Euler, midpoint) over disp_max. The
    reference is BDF at the tightest rtol. --only keeps the settings whose labels start with one
    of the given prefixes (the reference always runs); --also adds a setting of one's own (TOML
-   values for [integrator] keys, e.g. 'bdf 1e-3 ss30:method="bdf";rtol=1e-3;spring_scale=30', or
+   values for [integrator] keys, e.g. 'bdf 1e-3 on_jumps:method="bdf";rtol=1e-3;restart="on_jumps"', or
    TABLE.KEY for another table's, e.g. force_balance.cg_tolerance=1e-5),
    run after the chosen ones. The window runs skip `every_event`, which
    costs hundreds of times the default on friction scenes.

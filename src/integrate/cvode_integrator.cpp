@@ -155,8 +155,6 @@ void CvodeIntegrator::create(double t0, double first_step) {
         "CVodeSetErrHandlerFn");
   check(CVodeWFtolerances(h_->mem, &CvodeCallbacks::weights), "CVodeWFtolerances");
   check(CVodeSetMaxNumSteps(h_->mem, settings_.max_steps), "CVodeSetMaxNumSteps");
-  if (settings_.max_order > 0)
-    check(CVodeSetMaxOrd(h_->mem, settings_.max_order), "CVodeSetMaxOrd");
   if (settings_.max_step > 0.0)
     check(CVodeSetMaxStep(h_->mem, settings_.max_step), "CVodeSetMaxStep");
   if (first_step > 0.0) check(CVodeSetInitStep(h_->mem, first_step), "CVodeSetInitStep");
@@ -294,7 +292,7 @@ void CvodeIntegrator::handle_roots() {
   g_time_ = std::numeric_limits<double>::quiet_NaN();  // the functions have changed
   if (restarts_at(jump))
     restart(t_, y_);
-  else if (jump != EventJump::none && settings_.follow_switched_rates)
+  else if (jump != EventJump::none)
     follow_switched_rates();
   update_root_directions();
 }

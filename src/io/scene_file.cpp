@@ -432,12 +432,6 @@ std::string_view method_name(IntegrationMethod method) {
   return name_of(method_names, method);
 }
 
-// CVODE's largest order per method.
-int max_order_of(IntegrationMethod method) {
-  if (is_fixed_step(method)) return 0;  // fixed order: the key is meaningless
-  return method == IntegrationMethod::bdf ? 5 : 12;
-}
-
 // ---------------------------------------------------------------------------------------------
 // The tables of a scene file.
 
@@ -556,34 +550,20 @@ NeighbourSettings parse_neighbours(const TableReader& top) {
 }
 
 IntegratorSettings parse_integrator(const TableReader& top) {
-  const auto t =
-      top.table("integrator", {"method", "rtol", "atol", "max_steps", "max_order", "max_step",
-                               "restart", "disp_max", "spring_scale", "nonlinear_convergence",
-                               "linear_convergence", "follow_switched_rates"});
+  const auto t = top.table("integrator", {"method", "rtol", "atol", "max_steps", "max_step",
+                                          "restart", "disp_max", "linear_convergence"});
   IntegratorSettings s;
   if (!t) return s;
   s.method = get_choice(*t, "method", method_names, s.method);
-  const std::string method(method_name(s.method));
   s.rtol = t->get<double>("rtol", number(open(0.0, 1.0)), s.rtol);
   // atol adds to rtol times each component's scale (of order one: a radius, the strain).
   s.atol = t->get<double>("atol", number(closed(0.0, 1e-2)), s.atol);
   s.max_steps = t->get<long>("max_steps", integer(at_least(1)), s.max_steps);
-  const int highest = max_order_of(s.method);
-  Rule<std::int64_t> order = integer(closed(0, highest));
-  order.allowed = highest == 0 ? "0 (" + method + " is of fixed order)"
-                               : "an integer in [0, " + std::to_string(highest) + "] for " +
-                                     method + " (0: the method's maximum)";
-  s.max_order = t->get<int>("max_order", order, s.max_order);
   s.max_step = t->get<double>("max_step", number(at_least(0.0)), s.max_step);
   s.restart = get_choice(*t, "restart", restart_names, s.restart);
   s.disp_max = t->get<double>("disp_max", number(open(0.0, 1.0)), s.disp_max);
-  s.spring_scale = t->get<double>("spring_scale", number(above(0.0)), s.spring_scale);
-  s.nonlinear_convergence = t->get<double>("nonlinear_convergence", number(open_closed(0.0, 1.0)),
-                                           s.nonlinear_convergence);
   s.linear_convergence =
       t->get<double>("linear_convergence", number(open_closed(0.0, 1.0)), s.linear_convergence);
-  s.follow_switched_rates =
-      t->get<bool>("follow_switched_rates", boolean(), s.follow_switched_rates);
   return s;
 }
 
@@ -776,14 +756,10 @@ nlohmann::json to_json(const RunSetup& setup) {
         {"rtol", integrator.rtol},
         {"atol", integrator.atol},
         {"max_steps", integrator.max_steps},
-        {"max_order", integrator.max_order},
         {"max_step", integrator.max_step},
         {"restart", std::string(name_of(restart_names, integrator.restart))},
         {"disp_max", integrator.disp_max},
-        {"spring_scale", integrator.spring_scale},
-        {"nonlinear_convergence", integrator.nonlinear_convergence},
-        {"linear_convergence", integrator.linear_convergence},
-        {"follow_switched_rates", integrator.follow_switched_rates}}},
+        {"linear_convergence", integrator.linear_convergence}}},
       {"force_balance",
        {{"solver", std::string(linear_solver_name(setup.force_balance.solver))},
         {"cg_tolerance", setup.force_balance.cg_tolerance},

@@ -27,7 +27,7 @@ class RampSystem : public OdeSystem {
     }
     return declared_ == EventJump::state ? EventJump::rate : declared_;
   }
-  // With reports_new_rate: the new rate 2, for CVODE's history (IntegratorSettings::
+  // With reports_new_rate: the new rate 2, for CVODE's history (CvodeIntegrator::
   // follow_switched_rates).
   void switched_rates(std::span<const double>, double,
                       std::vector<std::pair<std::size_t, double>>& rates) override {

@@ -38,7 +38,6 @@ struct IntegratorSettings {
   double rtol = 1e-3;   // dimensionless, in (0, 1); chosen by the accuracy study (docs/accuracy.md)
   double atol = 1e-10;  // in the component's unit (a for positions), >= 0
   long max_steps = 500000;  // CVODE steps allowed between two outputs, >= 1
-  int max_order = 0;        // 0: the method's maximum (5 for BDF, 12 for Adams); else 1..5 / 1..12
   double max_step = 0.0;    // largest step in t*, 0 = unlimited
   RestartPolicy restart = RestartPolicy::on_state_jumps;  // measured fastest (docs/performance.md)
   // Fixed-step methods only: the largest displacement per step, in particle radii (LF-DEM's
@@ -48,14 +47,11 @@ struct IntegratorSettings {
   // mu F* / k_t, > 0. At 1 a spring is held 5000 times tighter than a position (2e-8 a against
   // 1e-4 a at the paper's k_t) and the springs set nearly every step; 10 halves the steps at the
   // same accuracy (docs/performance.md, "Why CVODE takes many steps").
-  double spring_scale = 10.0;
-  // After a switch CVODE does not restart at, the switched springs' new rates go into its
-  // history (OdeSystem::switched_rates): 1.7x fewer right-hand sides on the paper's N = 2000
-  // scene at 10 sigma0 (docs/performance.md, "Why CVODE takes many steps").
-  bool follow_switched_rates = true;
+  // A constant: 30 and 100 only traded error for time as a looser rtol does (docs/accuracy.md).
+  static constexpr double spring_scale = 10.0;
   // CVODE's Newton (or fixed-point) convergence coefficient (CVodeSetNonlinConvCoef; CVODE's own
-  // default 0.1), in (0, 1]: 0.3 saves 17 % of the right-hand sides at no loss of accuracy.
-  double nonlinear_convergence = 0.3;
+  // default 0.1): 0.3 saves 17 % of the right-hand sides at no loss of accuracy.
+  static constexpr double nonlinear_convergence = 0.3;
   // GMRES's tolerance as a fraction of Newton's (CVodeSetEpsLin; CVODE's own default 0.05), in
   // (0, 1]. 0.5 takes 1.2-1.3x less CPU on the paper's xi = 0.2 scene at the same errors, but
   // at low stress in one-species suspensions it makes contacts near F* chatter (5x the friction

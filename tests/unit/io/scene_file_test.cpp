@@ -42,7 +42,6 @@ method = "adams"
 rtol = 1e-5
 atol = 1e-9
 max_steps = 1000
-max_order = 3
 max_step = 0.1
 
 [run]
@@ -125,7 +124,6 @@ TEST(SceneFile, ReadsEveryKeyOfAFullScene) {
   EXPECT_DOUBLE_EQ(s.integrator.rtol, 1e-5);
   EXPECT_DOUBLE_EQ(s.integrator.atol, 1e-9);
   EXPECT_EQ(s.integrator.max_steps, 1000);
-  EXPECT_EQ(s.integrator.max_order, 3);
   EXPECT_DOUBLE_EQ(s.integrator.max_step, 0.1);
   EXPECT_DOUBLE_EQ(s.strain, 3.0);
   EXPECT_DOUBLE_EQ(s.output.interval, 0.05);
@@ -177,7 +175,6 @@ TEST(SceneFile, DefaultsFillOptionalKeys) {
   EXPECT_DOUBLE_EQ(s.integrator.rtol, 1e-3);
   EXPECT_DOUBLE_EQ(s.integrator.atol, 1e-10);
   EXPECT_EQ(s.integrator.max_steps, 500000);
-  EXPECT_EQ(s.integrator.max_order, 0);
   EXPECT_DOUBLE_EQ(s.integrator.max_step, 0.0);
   EXPECT_DOUBLE_EQ(s.output.interval, 0.01);
   EXPECT_DOUBLE_EQ(s.output.trajectory_interval, 0.0);
@@ -206,29 +203,15 @@ TEST(SceneFile, FloatKeysAcceptIntegers) {
   EXPECT_DOUBLE_EQ(std::get<RateControl>(s.scene.control).shear_rate, 2.0);
 }
 
-TEST(SceneFile, MaxOrderRangeDependsOnTheMethod) {
-  EXPECT_EQ(parse(modified("max_order = 3", "max_order = 12")).integrator.max_order, 12);
-  const std::string bdf = modified("method = \"adams\"", "method = \"bdf\"");
-  EXPECT_EQ(parse(modified("max_order = 3", "max_order = 5", bdf)).integrator.max_order, 5);
-  EXPECT_TRUE(
-      refused(modified("max_order = 3", "max_order = 6", bdf), "integrator.max_order", "6"));
-  EXPECT_TRUE(refused(modified("max_order = 3", "max_order = 13"), "integrator.max_order", "13"));
-}
-
-TEST(SceneFile, NewtonAndKrylovConvergenceFactorsAreReadAndRangeChecked) {
-  const std::string base = modified("max_step = 0.1",
-                                    "max_step = 0.1\nnonlinear_convergence = "
-                                    "0.2\nlinear_convergence = 0.5");
+TEST(SceneFile, TheKrylovConvergenceFactorIsReadAndRangeChecked) {
+  const std::string base = modified("max_step = 0.1", "max_step = 0.1\nlinear_convergence = 0.5");
   const thicken::RunSetup s = parse(base);
-  EXPECT_DOUBLE_EQ(s.integrator.nonlinear_convergence, 0.2);
   EXPECT_DOUBLE_EQ(s.integrator.linear_convergence, 0.5);
   EXPECT_DOUBLE_EQ(parse(minimal_scene).integrator.linear_convergence, 0.05);
   EXPECT_TRUE(refused(modified("linear_convergence = 0.5", "linear_convergence = 0", base),
                       "integrator.linear_convergence", "0"));
   EXPECT_TRUE(refused(modified("linear_convergence = 0.5", "linear_convergence = 1.5", base),
                       "integrator.linear_convergence", "1.5"));
-  EXPECT_TRUE(refused(modified("nonlinear_convergence = 0.2", "nonlinear_convergence = -1", base),
-                      "integrator.nonlinear_convergence", "-1"));
 }
 
 TEST(SceneFile, RefusesUnknownKeys) {
@@ -438,8 +421,7 @@ TEST(SceneFile, JsonEchoHasEveryKeyResolved) {
   EXPECT_EQ(j["terms"], nlohmann::json({{"stokes_drag", nlohmann::json::object()}}));
   EXPECT_EQ(j["neighbours"]["skin"], 1.0);
   EXPECT_EQ(j["integrator"]["method"], "bdf");
-  for (const char* key : {"rtol", "atol", "max_steps", "max_order", "max_step",
-                          "nonlinear_convergence", "linear_convergence"})
+  for (const char* key : {"rtol", "atol", "max_steps", "max_step", "linear_convergence"})
     EXPECT_TRUE(j["integrator"].contains(key)) << key;
   EXPECT_EQ(j["run"]["strain"], 2.0);
   EXPECT_EQ(j["run"]["output_interval"], 0.01);

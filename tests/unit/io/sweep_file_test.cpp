@@ -66,7 +66,7 @@ TEST_F(SweepFile, MoreThanTenThousandRunsAreRefusedBeforeAnyIsMade) {
   const std::string ten = "[1, 2, 3, 4, 5, 6, 7, 8, 9, 10]";
   const std::string message = error("[vary]\nseed = " + ten + "\n\"particles.count\" = " + ten +
                                     "\n\"integrator.max_steps\" = " + ten +
-                                    "\n\"integrator.max_order\" = [1, 2, 3, 4, 5]\n" +
+                                    "\n\"integrator.max_step\" = [1, 2, 3, 4, 5]\n" +
                                     "\"neighbours.skin\" = [0.1, 0.2, 0.3]\n");
   EXPECT_NE(message.find("sweep.toml: vary = more than 10000 runs is not allowed: at most 10000 "
                          "runs in one sweep file"),
