@@ -79,11 +79,12 @@ if(THICKEN_NATIVE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   target_compile_options(thicken_warnings INTERFACE -Wno-uninitialized -Wno-maybe-uninitialized)
 endif()
 
+if(THICKEN_BUILD_TESTS)
+  enable_testing()  # before examples/, whose drivers the suite runs too
+endif()
 add_subdirectory(src)
 add_subdirectory(examples)
-
 if(THICKEN_BUILD_TESTS)
-  enable_testing()
   add_subdirectory(tests)
 endif()
 if(THICKEN_BUILD_BENCH)
