@@ -74,12 +74,20 @@ def errorbars(ax, rows, key, **kw):
 
 
 def plot_flow_curves(groups, alpha, out):
-    fig, (a, b) = plt.subplots(1, 2, figsize=(10, 4))
+    # The collapse panel only where there is a one-species curve to collapse.
+    one_species = 0.0 in groups or 1.0 in groups
+    fig, axes = plt.subplots(1, 2 if one_species else 1, figsize=(10 if one_species else 5.5, 4),
+                             squeeze=False)
+    a = axes[0][0]
     for xi, rows in groups.items():
         errorbars(a, rows, "eta_r", color=colour(xi, groups), label=f"xi = {xi:g}")
     a.set(xscale="log", yscale="log", xlabel="sigma / sigma0", ylabel="eta_r",
           title="Flow curves (Fig. 3a)")
     a.legend(fontsize=8)
+    if not one_species:
+        save(fig, out, "flow_curves")
+        return
+    b = axes[0][1]
     for xi, scale, name in ((1.0, 1.0, "xi = 1 (all small)"),
                             (0.0, alpha ** 2, f"xi = 0, sigma / alpha^2 (alpha = {alpha:g})")):
         if xi in groups:

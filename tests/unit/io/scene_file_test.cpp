@@ -140,16 +140,19 @@ TEST(SceneFile, ExampleSceneParsesToTheValuesWritten) {
   EXPECT_DOUBLE_EQ(p.size_ratio, 0.25);
   EXPECT_DOUBLE_EQ(p.small_fraction, 0.2);
   EXPECT_EQ(p.seed, 1u);
-  EXPECT_DOUBLE_EQ(std::get<RateControl>(s.scene.control).shear_rate, 1.0);
-  ASSERT_EQ(s.scene.terms.size(), 2u);
+  EXPECT_DOUBLE_EQ(std::get<StressControl>(s.scene.control).shear_stress, 3.0);
+  // Drag, springs, lubrication and friction: the physics the project is for.
+  ASSERT_EQ(s.scene.terms.size(), 4u);
   EXPECT_TRUE(std::holds_alternative<StokesDragParams>(s.scene.terms[0]));
   EXPECT_DOUBLE_EQ(std::get<ContactSpringParams>(s.scene.terms[1]).normal_stiffness, 1e4);
+  EXPECT_TRUE(std::holds_alternative<LubricationParams>(s.scene.terms[2]));
+  EXPECT_DOUBLE_EQ(std::get<FrictionParams>(s.scene.terms[3]).mu, 1.0);
   EXPECT_EQ(s.integrator.method, IntegrationMethod::bdf);
-  EXPECT_DOUBLE_EQ(s.integrator.rtol, 1e-6);
-  EXPECT_DOUBLE_EQ(s.strain, 2.0);
+  EXPECT_DOUBLE_EQ(s.integrator.rtol, 1e-3);
+  EXPECT_DOUBLE_EQ(s.strain, 1.0);
   EXPECT_DOUBLE_EQ(s.output.interval, 0.01);
-  EXPECT_DOUBLE_EQ(s.average.from, 1.0);
-  EXPECT_DOUBLE_EQ(s.average.to, 2.0);
+  EXPECT_DOUBLE_EQ(s.average.from, 0.5);
+  EXPECT_DOUBLE_EQ(s.average.to, 1.0);
   EXPECT_EQ(s.base_directory, std::filesystem::path(THICKEN_SOURCE_DIR "/examples/default"));
 }
 

@@ -78,7 +78,7 @@ TEST_F(TomlTextSweep, RunScenesKeepArraysOfSmallNumbersAndFloats) {
   ASSERT_EQ(p.runs.size(), 1u);
   const std::string& text = p.runs[0].scene_text;
   EXPECT_NE(text.find("contact_strains = [0.001, 0.05]"), std::string::npos) << text;
-  EXPECT_NE(text.find("strain = 2.0"), std::string::npos) << text;
+  EXPECT_NE(text.find("strain = 1.0"), std::string::npos) << text;
   EXPECT_NE(text.find("[terms.stokes_drag]"), std::string::npos) << text;
   const RunSetup run = parse_scene(text, "run.toml");
   EXPECT_EQ(run.output.contact_strains, (std::vector<double>{0.001, 0.05}));
