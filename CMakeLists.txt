@@ -93,3 +93,17 @@ endif()
 if(THICKEN_FUZZ)
   add_subdirectory(fuzz)
 endif()
+
+# A Debian package of what `cmake --install` installs (scripts/package.sh: cpack -G DEB). The
+# library is static, so its users need the -dev packages of its dependencies; the command line's
+# shared libraries are found by dpkg-shlibdeps.
+set(CPACK_GENERATOR DEB)
+set(CPACK_PACKAGE_NAME thicken)
+set(CPACK_PACKAGE_CONTACT "thicken developers <thicken@localhost>")
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY
+    "Shear rheology of dense non-Brownian suspensions: library, headers, CMake package, CLI")
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+set(CPACK_DEBIAN_PACKAGE_DEPENDS
+    "libsundials-dev, libeigen3-dev, libnanoflann-dev, libtomlplusplus-dev, nlohmann-json3-dev")
+include(CPack)
