@@ -8,6 +8,7 @@
 #include "thicken/core/error.hpp"
 #include "thicken/core/stopwatch.hpp"
 #include "thicken/core/units.hpp"
+#include "thicken/terms/contact_spring.hpp"
 #include "thicken/terms/make_terms.hpp"
 
 namespace thicken {
@@ -179,7 +180,7 @@ SuspensionDynamics::SlotGeometry SuspensionDynamics::slot_geometry(std::span<con
   g.distance = g.separation.norm();
   g.normal = g.separation / g.distance;
   const double overlap = particles_.radius[p.i] + particles_.radius[p.j] - g.distance;
-  g.normal_force = overlap > 0.0 ? normal_stiffness_ * overlap : 0.0;  // M5
+  g.normal_force = contact_normal_force(normal_stiffness_, -overlap);
   return g;
 }
 
@@ -740,7 +741,7 @@ std::vector<ContactRecord> SuspensionDynamics::contact_records(std::span<const d
     c.j = p.j;
     c.type = contact_type(particles_.species[p.i], particles_.species[p.j]);
     c.gap = gap;
-    c.normal_force = normal_stiffness_ * -gap;
+    c.normal_force = contact_normal_force(normal_stiffness_, gap);
     if (friction_) {
       const auto it = std::lower_bound(slots_.begin(), slots_.end(), p);
       if (it != slots_.end() && *it == p) {

@@ -6,6 +6,13 @@
 
 namespace thicken {
 
+// The contact law (M5), the one place it is written: the normal force's magnitude at surface gap
+// h, k_n (-h) in contact (h < 0) and 0 out of it. The friction state machine and the contact
+// statistics read F_n through it too.
+inline double contact_normal_force(double normal_stiffness, double gap) {
+  return gap < 0.0 ? -normal_stiffness * gap : 0.0;
+}
+
 class ContactSpring final : public InteractionTerm {
  public:
   explicit ContactSpring(const ContactSpringParams& params) : params_(params) {}
@@ -18,7 +25,7 @@ class ContactSpring final : public InteractionTerm {
 
   // Magnitude of the normal force at surface gap h (0 when h >= 0).
   double normal_force(double gap) const {
-    return gap < 0.0 ? -params_.normal_stiffness * gap : 0.0;
+    return contact_normal_force(params_.normal_stiffness, gap);
   }
   const ContactSpringParams& params() const { return params_; }
 
