@@ -237,6 +237,8 @@ RunSummary read_run_summary(const std::filesystem::path& file) {
     return run_summary_from_json(j);
   } catch (const InputError& e) {
     throw InputError(file.string() + ": " + e.what());
+  } catch (const json::exception& e) {  // a field of the wrong type
+    throw InputError(file.string() + " is not a summary thicken wrote: " + e.what());
   }
 }
 

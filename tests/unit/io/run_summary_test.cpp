@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 
 #include "thicken/core/error.hpp"
 
@@ -86,6 +88,17 @@ TEST(RunSummary, AnOlderSummaryIsReadForWhatItHas) {
   EXPECT_FALSE(s.last_checkpoint_strain);
   EXPECT_TRUE(std::isnan(composition_of(s).small_fraction));
   EXPECT_EQ(control_of(s).value, 0.5);
+}
+
+TEST(RunSummary, AFileOfTheWrongShapeIsAnInputError) {
+  const auto path = std::filesystem::temp_directory_path() / "thicken_run_summary_test.json";
+  for (const char* text : {"{\"status\": \"complete\", \"steady_state\": {\"steady\": 3}}",
+                           "{\"status\": 1}", "not json", ""}) {
+    std::ofstream(path) << text;
+    EXPECT_THROW(read_run_summary(path), InputError) << text;
+  }
+  std::filesystem::remove(path);
+  EXPECT_THROW(read_run_summary(path), InputError);  // missing
 }
 
 TEST(RunSummary, ADocumentWithoutAStatusIsNoSummary) {
