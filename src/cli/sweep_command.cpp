@@ -168,6 +168,9 @@ int sweep_command(const SweepArguments& args) {
       running[start_run(plan, *r, exe)] = r;
       std::cerr << "thicken sweep: " << r->name << ": started\n";
     }
+    // A stop that came before any run started leaves nothing to wait for (waitpid would fail
+    // with ECHILD): the loop ends here.
+    if (running.empty()) continue;
     int status = 0;
     const pid_t pid = waitpid(-1, &status, 0);
     if (pid < 0) {
