@@ -1,6 +1,7 @@
 // A frictional flow curve of four stresses, printed as a table: a small lubricated bidisperse
-// suspension (N = 200, phi = 0.55) with critical-load friction thickens as f rises, each stress run from a generated start through the same
-// library calls as `thicken run` (parse_scene, make_initial_configuration, run_simulation).
+// suspension (N = 200, phi = 0.55) with critical-load friction thickens as f rises, each stress run
+// from a generated start through the same library calls as `thicken run` (parse_scene,
+// make_initial_configuration, run_simulation).
 //   flow_curve [OUTPUT_DIRECTORY]      (default: ./flow_curve_runs; it must not hold results)
 #include <cmath>
 #include <cstdio>
