@@ -12,6 +12,9 @@ struct Field {
   const char* name;  // the key in summary.json and in checkpoints
   T S::*member;
 };
+// Spelled out for compilers without class template argument deduction for aggregates (clang 14).
+template <class S, class T>
+Field(const char*, T S::*) -> Field<S, T>;
 
 // Calls f(field) for every field of S, in declaration order.
 template <class S, class F>
