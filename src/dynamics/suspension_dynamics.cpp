@@ -64,17 +64,13 @@ SuspensionDynamics::SuspensionDynamics(const Configuration& initial, const Scene
                                        const NeighbourSettings& neighbours,
                                        const ForceBalanceSettings& force_balance)
     : SuspensionDynamics(initial, scene.control, make_terms(scene.terms), neighbours, force_balance,
-                         find_term<FrictionParams>(scene.terms),
-                         find_term<ContactSpringParams>(scene.terms)
-                             .value_or(ContactSpringParams{0.0})
-                             .normal_stiffness) {}
+                         find_term<FrictionParams>(scene.terms)) {}
 
 SuspensionDynamics::SuspensionDynamics(const Configuration& initial, const Control& control,
                                        std::vector<std::unique_ptr<InteractionTerm>> terms,
                                        const NeighbourSettings& neighbours,
                                        const ForceBalanceSettings& force_balance,
-                                       std::optional<FrictionParams> friction,
-                                       double normal_stiffness)
+                                       std::optional<FrictionParams> friction)
     : particles_(initial.particles),
       box_(initial.box),
       time0_(initial.time),
@@ -84,11 +80,9 @@ SuspensionDynamics::SuspensionDynamics(const Configuration& initial, const Contr
       pair_terms_(pair_terms_of(terms_)),
       neighbours_(neighbours, range_of(pair_terms_)),
       drag_translational_(particles_.size(), 0.0),
-      drag_rotational_(particles_.size(), 0.0),
-      normal_stiffness_(normal_stiffness),
-      slot_list_(NeighbourSettings{neighbours.slot_skin, neighbours.slot_skin},
-                 [](double, double) { return 0.0; }) {
+      drag_rotational_(particles_.size(), 0.0) {
   for (const auto& t : terms_) {
+    if (const auto* spring = dynamic_cast<const ContactSpring*>(t.get())) contact_spring_ = spring;
     if (t->has_diagonal_resistance())
       t->add_diagonal_resistance(particles_.radius, drag_translational_, drag_rotational_);
     has_resistance_ = has_resistance_ || t->has_pair_resistance();
@@ -105,108 +99,34 @@ SuspensionDynamics::SuspensionDynamics(const Configuration& initial, const Contr
   neighbours_.build(particles_.position, particles_.radius, box_, strain0_);
   // mu = 0 is no friction at all: no slots, no root functions, no restarts.
   if (friction && friction->mu > 0.0) {
-    if (!(normal_stiffness_ > 0.0))
+    if (!contact_spring_ || !(contact_spring_->params().normal_stiffness > 0.0))
       throw InputError("terms.friction", "(a table)",
                        "used together with [terms.contact_spring]: the critical load is a normal "
                        "contact force");
-    friction_.emplace(*friction, normal_stiffness_);
-    build_slots(particles_.position, strain0_);
+    friction_.emplace(*friction, *contact_spring_, particles_, box_, strain0_,
+                      neighbours.slot_skin);
     probe_over_slots_ = force_terms_act_in_contact_only();
-    // A contact that starts at or above the critical load starts frictional, with a relaxed
-    // spring (the configuration carries no spring state).
-    slot_state_.assign(slots_.size(), FrictionState::frictionless);
-    for (std::size_t k = 0; k < slots_.size(); ++k)
-      if (friction_->switch_on_function(
-              slot_geometry(particles_.position, strain0_, k).normal_force) >= 0.0)
-        slot_state_[k] = FrictionState::sticking;
+    on_new_slots();
   }
 }
 
-void SuspensionDynamics::build_slots(std::span<const Vec3> r, double strain) {
-  slot_list_.build(r, particles_.radius, box_, strain);
-  slots_ = slot_list_.pairs();
-  force_reach_squared(slots_, slot_force_reach_squared_);
-  // A new layout restarts the integrator: springs are written relative to a zero anchor.
-  spring_anchor_.assign(slots_.size(), Vec3::Zero());
-  slot_layout_gap_.resize(slots_.size());
-  for (std::size_t k = 0; k < slots_.size(); ++k)
-    slot_layout_gap_[k] = slot_geometry(r, strain, k).distance -
-                          (particles_.radius[slots_[k].i] + particles_.radius[slots_[k].j]);
+void SuspensionDynamics::on_new_slots() {
+  force_reach_squared(friction_->slots(), slot_force_reach_squared_);
 }
 
 bool SuspensionDynamics::needs_new_layout(std::span<const double> y) const {
   // Half the skin: trial states within the next steps stay covered by the current slots.
-  return friction_ && slot_list_.needs_rebuild(positions(y), strain(y), 0.5);
+  return friction_ && friction_->layout_is_stale(positions(y), strain(y), 0.5);
 }
 
 std::vector<double> SuspensionDynamics::new_layout(std::span<const double> y) {
   const ScopedTimer timer(time_.relayout);
-  const std::vector<NeighbourPair> old_slots = slots_;
-  const std::vector<FrictionState> old_state = slot_state_;
-  const std::vector<Vec3> old_anchor = spring_anchor_;
-  const std::size_t old_offset = spring_offset();
-  build_slots(positions(y), strain(y));
-  std::vector<double> out(dimension(), 0.0);
-  std::copy(y.begin(), y.begin() + static_cast<std::ptrdiff_t>(old_offset), out.begin());
-  slot_state_.assign(slots_.size(), FrictionState::frictionless);
-  for (std::size_t k = 0; k < slots_.size(); ++k) {
-    const auto it = std::lower_bound(old_slots.begin(), old_slots.end(), slots_[k]);
-    if (it == old_slots.end() || *it != slots_[k]) continue;
-    const auto old = static_cast<std::size_t>(it - old_slots.begin());
-    slot_state_[k] = old_state[old];
-    if (slot_state_[k] == FrictionState::frictionless) continue;  // its coordinates start at 0
-    const Vec3 xi =
-        Vec3(y[old_offset + 3 * old], y[old_offset + 3 * old + 1], y[old_offset + 3 * old + 2]) -
-        old_anchor[old];
-    for (int c = 0; c < 3; ++c) out[spring_offset() + 3 * k + c] = xi[c];
-  }
-  // A live spring whose pair left the layout would be lost: the half-skin rule prevents it.
-  for (std::size_t old = 0; old < old_slots.size(); ++old)
-    if (old_state[old] != FrictionState::frictionless &&
-        !std::binary_search(slots_.begin(), slots_.end(), old_slots[old]))
-      throw Error("relayout: the frictional contact (" + std::to_string(old_slots[old].i) + ", " +
-                  std::to_string(old_slots[old].j) + ") is not in the new spring layout");
-  ++events_.relayouts;
+  const std::vector<double> new_springs = friction_->relayout(positions(y), strain(y), springs(y));
+  on_new_slots();
+  std::vector<double> out(y.begin(), y.begin() + static_cast<std::ptrdiff_t>(spring_offset()));
+  out.insert(out.end(), new_springs.begin(), new_springs.end());
   last_relayout_state_ = out;
   return out;
-}
-
-SuspensionDynamics::SlotGeometry SuspensionDynamics::slot_geometry(std::span<const Vec3> r,
-                                                                   double strain,
-                                                                   std::size_t slot) const {
-  const NeighbourPair& p = slots_[slot];
-  SlotGeometry g;
-  g.separation = box_.separation(r[p.i], r[p.j], strain);
-  g.distance = g.separation.norm();
-  g.normal = g.separation / g.distance;
-  const double overlap = particles_.radius[p.i] + particles_.radius[p.j] - g.distance;
-  g.normal_force = contact_normal_force(normal_stiffness_, -overlap);
-  return g;
-}
-
-// Tangential spring forces and torques of the frictional slots (M5): F_t on i, -F_t on j,
-// torques a_i n x F_t and a_j n x F_t; rate independent, so part of F_C.
-void SuspensionDynamics::add_friction_forces(std::span<const double> y) {
-  friction_virial_.setZero();
-  if (!friction_) return;
-  const ScopedTimer timer(time_.friction);
-  const auto r = positions(y);
-  const double gamma = strain(y);
-  slot_geometry_.resize(slots_.size());
-  for (std::size_t k = 0; k < slots_.size(); ++k) {
-    if (slot_state_[k] == FrictionState::frictionless) continue;
-    const SlotGeometry g = slot_geometry(r, gamma, k);
-    slot_geometry_[k] = g;
-    Vec3 xi = spring(y, k);
-    xi -= xi.dot(g.normal) * g.normal;  // the tangential part only
-    const Vec3 ft = friction_->tangential_force(xi, g.normal_force);
-    const NeighbourPair& p = slots_[k];
-    contributions_.force[p.i] += ft;
-    contributions_.force[p.j] -= ft;
-    contributions_.torque[p.i] += particles_.radius[p.i] * g.normal.cross(ft);
-    contributions_.torque[p.j] += particles_.radius[p.j] * g.normal.cross(ft);
-    friction_virial_.noalias() += g.separation * ft.transpose();
-  }
 }
 
 std::span<const Vec3> SuspensionDynamics::positions(std::span<const double> y) const {
@@ -232,10 +152,7 @@ void SuspensionDynamics::component_scales(std::span<double> scale) const {
   // A spring is accurate relative to (a multiple of) its length at the Coulomb limit of the
   // critical load.
   if (friction_) {
-    const double spring_scale = spring_scale_ *
-                                std::max(friction_->coulomb_limit(friction_->critical_load()),
-                                         friction_->params().mu * friction_->critical_load()) /
-                                friction_->tangential_stiffness();
+    const double spring_scale = friction_->spring_scale(spring_scale_);
     for (std::size_t k = spring_offset(); k < dimension(); ++k) scale[k] = spring_scale;
   }
 }
@@ -302,7 +219,7 @@ void SuspensionDynamics::evaluate(std::span<const double> y, bool want_stress) {
     // its loop runs over the slots, fewer than the listed pairs. Both lists are sorted, so the
     // contacts are summed in the same order either way.
     if (frozen_ && probe_over_slots_)
-      accumulate_pair_forces(pair_terms_, slots_, in, want_virial, contributions_, true,
+      accumulate_pair_forces(pair_terms_, friction_->slots(), in, want_virial, contributions_, true,
                              slot_force_reach_squared_);
     else
       accumulate_pair_forces(pair_terms_, neighbours_.pairs(), in, want_virial, contributions_,
@@ -310,10 +227,13 @@ void SuspensionDynamics::evaluate(std::span<const double> y, bool want_stress) {
                              frozen_ ? force_reach_squared() : neighbours_.reach_squared());
   }
   // A trial state beyond the slots' skin: CVODE retries with a smaller step.
-  if (friction_ && slot_list_.needs_rebuild(r, gamma))
-    throw RecoverableError("the spring-slot layout is out of date at strain " +
-                           std::to_string(gamma) + " (a step moved particles past the skin)");
-  add_friction_forces(y);
+  if (friction_) {
+    if (friction_->layout_is_stale(r, gamma))
+      throw RecoverableError("the spring-slot layout is out of date at strain " +
+                             std::to_string(gamma) + " (a step moved particles past the skin)");
+    const ScopedTimer timer(time_.friction);
+    friction_->add_forces(r, gamma, springs(y), contributions_);
+  }
   if (has_resistance_) {
     if (frozen_)
       solve_hydrodynamic_frozen();
@@ -354,7 +274,9 @@ double SuspensionDynamics::contact_virial_xz() const {
     const Mat3& w = contributions_.virial[k];
     xz += 0.5 * (w(0, 2) + w(2, 0));
   }
-  return xz + 0.5 * (friction_virial_(0, 2) + friction_virial_(2, 0));
+  if (!friction_) return xz;
+  const Mat3& w = friction_->virial();
+  return xz + 0.5 * (w(0, 2) + w(2, 0));
 }
 
 void SuspensionDynamics::solve_hydrodynamic() {
@@ -525,39 +447,11 @@ void SuspensionDynamics::write_rates(std::span<const double> y, std::span<double
   ydot[strain_index()] = shear_rate_;
   if (!friction_) return;
   const ScopedTimer timer(time_.friction);
-  for (std::size_t k = 0; k < slots_.size(); ++k) {
-    const Vec3 rate = slot_state_[k] == FrictionState::frictionless
-                          ? Vec3::Zero()
-                          : slot_spring_rate(k, slot_geometry_[k], y, velocity_, shear_rate_);
-    for (int c = 0; c < 3; ++c)
-      ydot[spring_offset() + 3 * k + static_cast<std::size_t>(c)] = rate[c];
-  }
+  friction_->write_rates(springs(y), velocity_, shear_rate_, ydot.subspan(spring_offset()));
   if (!probing_) {
     main_velocity_ = velocity_;
     main_shear_rate_ = shear_rate_;
   }
-}
-
-Vec3 SuspensionDynamics::slot_spring_rate(std::size_t k, const SlotGeometry& g,
-                                          std::span<const double> y,
-                                          const Eigen::VectorXd& velocity,
-                                          double shear_rate) const {
-  const Vec3 vorticity(0.0, 0.5 * shear_rate, 0.0);  // Omega_inf (M1)
-  const NeighbourPair& p = slots_[k];
-  // Relative velocity of j's image: the affine part is gamma_dot d_z e_x exactly (M1).
-  const Vec3 relative = Vec3(shear_rate * g.separation.z(), 0.0, 0.0) +
-                        velocity.segment<3>(6 * p.j) - velocity.segment<3>(6 * p.i);
-  const Vec3 omega_i = vorticity + velocity.segment<3>(6 * p.i + 3);
-  const Vec3 omega_j = vorticity + velocity.segment<3>(6 * p.j + 3);
-  // Relative tangential surface velocity u_t (M5).
-  Vec3 surface =
-      relative -
-      (particles_.radius[p.i] * omega_i + particles_.radius[p.j] * omega_j).cross(g.normal);
-  surface -= surface.dot(g.normal) * g.normal;
-  const Vec3 n_dot = (relative - relative.dot(g.normal) * g.normal) / g.distance;
-  const double fn_dot = g.normal_force > 0.0 ? -normal_stiffness_ * relative.dot(g.normal) : 0.0;
-  return friction_->spring_rate(slot_state_[k], spring(y, k), g.normal, n_dot, surface,
-                                g.normal_force, fn_dot);
 }
 
 void SuspensionDynamics::switched_rates(std::span<const double> y, double step,
@@ -565,123 +459,27 @@ void SuspensionDynamics::switched_rates(std::span<const double> y, double step,
   rates.clear();
   if (!friction_ || main_velocity_.size() != 6 * static_cast<Eigen::Index>(particles_.size()))
     return;
-  const auto r = positions(y);
-  const double gamma = strain(y);
-  for (const SwitchedSlot& s : switched_slots_) {
-    // At a switch the forces are continuous (F_t starts at zero, or stays at the Coulomb limit),
-    // so the last main evaluation's velocities hold on both sides and give the new rate exactly.
-    Vec3 rate = slot_spring_rate(s.slot, slot_geometry(r, gamma, s.slot), y, main_velocity_,
-                                 main_shear_rate_);
-    if (s.switched_on) {
-      // A new spring relaxes towards its sticking stretch at lambda = k_t times the contact's
-      // relative tangential mobility, often within the step: the mean rate over the step is
-      // then that of backward Euler, rate / (1 + step lambda). The mobility is a share of the
-      // pair's Stokes mobility (lubrication and the contact network resist the rest).
-      const NeighbourPair& p = slots_[s.slot];
-      const double lambda = kSwitchOnMobilityShare * friction_->tangential_stiffness() *
-                            (1.0 / drag_translational_[p.i] + 1.0 / drag_translational_[p.j]);
-      rate /= 1.0 + step * lambda;
-    }
-    for (std::size_t c = 0; c < 3; ++c)
-      rates.emplace_back(spring_offset() + 3 * s.slot + c, rate[c]);
-  }
+  friction_->switched_rates(positions(y), strain(y), springs(y), step, main_velocity_,
+                            main_shear_rate_, drag_translational_, rates);
+  for (auto& [index, rate] : rates) index += spring_offset();
 }
 
 void SuspensionDynamics::roots(double, std::span<const double> y, std::span<double> g) {
   const ScopedTimer timer(time_.events);
-  const auto r = positions(y);
-  const double gamma = strain(y);
-  // A frictionless slot whose gap at the layout exceeds every pair's drift since is still out of
-  // contact: F_n = 0 and its functions are known without its geometry (most slots, most of the
-  // time; the values are exactly those of the full evaluation).
-  const double drift = slot_list_.largest_pair_drift(r, gamma);
-  const double off_value = friction_->switch_on_function(0.0);
-  for (std::size_t k = 0; k < slots_.size(); ++k) {
-    if (slot_state_[k] == FrictionState::frictionless && slot_layout_gap_[k] > drift) {
-      g[2 * k] = off_value;
-      g[2 * k + 1] = -1.0;
-      continue;
-    }
-    const SlotGeometry geo = slot_geometry(r, gamma, k);
-    const double fn = geo.normal_force;
-    const double length = spring(y, k).norm();
-    switch (slot_state_[k]) {
-      case FrictionState::frictionless:
-        g[2 * k] = friction_->switch_on_function(fn);
-        g[2 * k + 1] = -1.0;
-        break;
-      case FrictionState::sticking:
-        g[2 * k] = friction_->switch_off_function(fn);
-        g[2 * k + 1] = friction_->slip_function(length, fn);
-        break;
-      case FrictionState::sliding:
-        g[2 * k] = friction_->switch_off_function(fn);
-        g[2 * k + 1] = friction_->stick_function(length, fn);
-        break;
-    }
-  }
+  friction_->roots(positions(y), strain(y), springs(y), g);
 }
 
 void SuspensionDynamics::root_directions(std::span<int> direction) const {
-  for (std::size_t k = 0; k < slots_.size(); ++k) {
-    const FrictionState s = slot_state_[k];
-    direction[2 * k] = s == FrictionState::frictionless ? +1 : -1;
-    // A frictionless slot's Coulomb function is -1: watched upwards, it never fires.
-    direction[2 * k + 1] = s == FrictionState::sliding ? -1 : +1;
-  }
+  if (friction_) friction_->root_directions(direction);
 }
 
 void SuspensionDynamics::root_jumps(std::span<EventJump> jump) const {
-  for (std::size_t k = 0; k < slots_.size(); ++k) {
-    const FrictionState s = slot_state_[k];
-    // On: the spring's rate jumps; off: F_t drops to zero, the spring's coordinates stay.
-    jump[2 * k] = s == FrictionState::frictionless ? EventJump::rate : EventJump::force;
-    // Slip drops the outward rate; re-sticking is smooth.
-    jump[2 * k + 1] = s == FrictionState::sticking ? EventJump::rate : EventJump::none;
-  }
+  if (friction_) friction_->root_jumps(jump);
 }
 
 EventJump SuspensionDynamics::on_roots(double, std::span<double> y, std::span<const int> which) {
   const ScopedTimer timer(time_.events);
-  EventJump jump = EventJump::none;
-  switched_slots_.clear();
-  auto worst = [&jump](EventJump j) {
-    if (static_cast<int>(j) > static_cast<int>(jump)) jump = j;
-  };
-  for (std::size_t k = 0; k < slots_.size(); ++k) {
-    FrictionState& s = slot_state_[k];
-    if (which[2 * k] != 0) {
-      if (s == FrictionState::frictionless) {
-        // Friction on: the spring starts at zero (anchored where its coordinates are), sticking,
-        // so F_t is continuous; its rate is not. (Under the mu (F_n - F*) bound the limit is zero
-        // here too; the slip function's offset makes the first slip a clean upward crossing.)
-        s = FrictionState::sticking;
-        spring_anchor_[k] = spring_coordinates(y, k);
-        switched_slots_.push_back({k, true});
-        ++events_.friction_on;
-        worst(EventJump::rate);
-      } else {
-        // Friction off: F_t drops to zero (the velocities jump); the coordinates stay frozen
-        // until the next friction on anchors them again.
-        s = FrictionState::frictionless;
-        ++events_.friction_off;
-        worst(EventJump::force);
-      }
-      continue;  // a contact switched on or off needs no Coulomb switch at the same instant
-    }
-    if (which[2 * k + 1] != 0) {
-      if (s == FrictionState::sticking) {
-        s = FrictionState::sliding;  // the outward radial rate is dropped: a jump in d xi/dt
-        switched_slots_.push_back({k, false});
-        ++events_.stick_to_slide;
-        worst(EventJump::rate);
-      } else if (s == FrictionState::sliding) {
-        s = FrictionState::sticking;  // moving inward: the rate is the same on both sides
-        ++events_.slide_to_stick;
-      }
-    }
-  }
-  return jump;
+  return friction_->on_roots(springs(y), which);
 }
 
 Observation SuspensionDynamics::observe(double t, std::span<const double> y, bool want_contacts) {
@@ -709,18 +507,9 @@ Observation SuspensionDynamics::observe(double t, std::span<const double> y, boo
     o.stress_parts.push_back({std::string(pair_terms_[k]->stress_part()), scale * part});
   }
   if (friction_) {
-    o.stress_parts.push_back(
-        {"contact_tangential", scale * 0.5 * (friction_virial_ + friction_virial_.transpose())});
-    o.has_friction = true;
-    const auto r = positions(y);
-    for (std::size_t k = 0; k < slots_.size(); ++k) {
-      if (slot_state_[k] == FrictionState::frictionless) continue;
-      const NeighbourPair& p = slots_[k];
-      const SlotGeometry g = slot_geometry(r, o.strain, k);
-      if (!(g.normal_force > 0.0)) continue;  // only contacts count (M9)
-      ++o.frictional_by_type[contact_type(particles_.species[p.i], particles_.species[p.j])];
-      if (slot_state_[k] == FrictionState::sliding) ++o.sliding;
-    }
+    const Mat3& w = friction_->virial();
+    o.stress_parts.push_back({"contact_tangential", scale * 0.5 * (w + w.transpose())});
+    friction_->count_frictional(positions(y), o.strain, o);
   }
   o.total_stress = Mat3::Zero();
   for (const auto& part : o.stress_parts) o.total_stress += part.stress;
@@ -741,20 +530,8 @@ std::vector<ContactRecord> SuspensionDynamics::contact_records(std::span<const d
     c.j = p.j;
     c.type = contact_type(particles_.species[p.i], particles_.species[p.j]);
     c.gap = gap;
-    c.normal_force = contact_normal_force(normal_stiffness_, gap);
-    if (friction_) {
-      const auto it = std::lower_bound(slots_.begin(), slots_.end(), p);
-      if (it != slots_.end() && *it == p) {
-        const auto k = static_cast<std::size_t>(it - slots_.begin());
-        c.state = slot_state_[k];
-        if (c.state != FrictionState::frictionless) {
-          const Vec3 n = d.normalized();
-          Vec3 xi = spring(y, k);
-          xi -= xi.dot(n) * n;
-          c.tangential_force = friction_->tangential_force(xi, c.normal_force);
-        }
-      }
-    }
+    c.normal_force = contact_spring_ ? contact_spring_->normal_force(gap) : 0.0;
+    if (friction_) friction_->describe(p, d.normalized(), springs(y), c);
     out.push_back(c);
   }
   return out;
@@ -771,14 +548,7 @@ Configuration SuspensionDynamics::configuration(double t, std::span<const double
 DynamicsSnapshot SuspensionDynamics::snapshot(std::span<const double> y) const {
   DynamicsSnapshot out;
   out.coordinates.assign(y.begin(), y.begin() + static_cast<std::ptrdiff_t>(spring_offset()));
-  for (std::size_t k = 0; k < slots_.size(); ++k) {
-    if (slot_state_[k] == FrictionState::frictionless) continue;
-    out.frictional_pairs.push_back(slots_[k]);
-    out.frictional_states.push_back(slot_state_[k]);
-    const Vec3 xi = spring(y, k);
-    out.springs.insert(out.springs.end(), {xi.x(), xi.y(), xi.z()});
-  }
-  out.events = events_;
+  if (friction_) friction_->snapshot(springs(y), out);
   out.time_split = time_;
   out.neighbour_builds = static_cast<long>(neighbour_builds());
   return out;
@@ -806,28 +576,12 @@ std::vector<double> SuspensionDynamics::restore(const DynamicsSnapshot& snapshot
   if (solver_) solver_->forget_history();
   rate_guess_ = 0.0;  // the next evaluation solves both parts to cg_tolerance
   base_.valid = false;
-  switched_slots_.clear();
   main_velocity_.resize(0);
-  events_ = snapshot.events;
   time_ = snapshot.time_split;
   if (!friction_) return y;
-  build_slots(r, strain(y));
-  slot_state_.assign(slots_.size(), FrictionState::frictionless);
-  y.resize(dimension(), 0.0);
-  for (std::size_t c = 0; c < frictional; ++c) {
-    const NeighbourPair& p = snapshot.frictional_pairs[c];
-    const auto it = std::lower_bound(slots_.begin(), slots_.end(), p);
-    if (p.i >= p.j || p.j >= particles_.size() || it == slots_.end() || *it != p)
-      throw InputError("checkpoint: frictional contact",
-                       "(" + std::to_string(p.i) + ", " + std::to_string(p.j) + ")",
-                       "a pair of particles within contact reach in the checkpoint's state");
-    const auto k = static_cast<std::size_t>(it - slots_.begin());
-    if (snapshot.frictional_states[c] == FrictionState::frictionless)
-      throw InputError("checkpoint: friction state", "frictionless", "sticking or sliding");
-    slot_state_[k] = snapshot.frictional_states[c];
-    for (std::size_t d = 0; d < 3; ++d)
-      y[spring_offset() + 3 * k + d] = snapshot.springs[3 * c + d];
-  }
+  const std::vector<double> restored = friction_->restore(r, strain(y), snapshot);
+  on_new_slots();
+  y.insert(y.end(), restored.begin(), restored.end());
   return y;
 }
 

@@ -1,15 +1,14 @@
 #pragma once
 // The overdamped suspension as an ODE system (M3, M6, M8). State
-//   y = [unwrapped centres (3N) | strain | tangential springs (3 per slot)],
+//   y = [unwrapped centres (3N) | strain | tangential springs (dynamics/friction_contacts)],
 //   dy/dt = [U from the force balance | gamma_dot | spring rates (M5, M6)].
-// With friction, every pair that can come into contact before the next relayout owns a spring
-// slot; the slot layout changes only in relayout(), called by the driver between steps, which
-// carries live springs over and makes the integrator restart with the new state. Root functions
-// (two per slot) locate the critical-load and Coulomb switches (M6).
+// With friction, the springs' slot layout changes only in new_layout(), called by the driver
+// between steps, which makes the integrator restart with the new state; the root functions are
+// the friction switches (M6).
 //
 // One right-hand side: keep the neighbour list valid for y (rebuild if the skin is used up; the
 // list is a cache and the result does not depend on when it was built), evaluate the pair terms
-// through the shared driver, solve the force balance, write velocities.
+// through the shared driver, add the friction forces, solve the force balance, write velocities.
 //   drag only:        R_FU is diagonal, U = U_inf + F / (6 pi eta0 a): no matrix is built.
 //   with lubrication: R_FU is assembled in 6x6 blocks and factorised (dynamics/resistance_solver).
 //   rate control:     one solve, R_FU dU = F_C + gamma_dot R_FE : E_hat.
@@ -25,6 +24,7 @@
 
 #include "thicken/dynamics/contributions.hpp"
 #include "thicken/dynamics/dynamics_snapshot.hpp"
+#include "thicken/dynamics/friction_contacts.hpp"
 #include "thicken/dynamics/observation.hpp"
 #include "thicken/dynamics/resistance_matrix.hpp"
 #include "thicken/dynamics/resistance_solver.hpp"
@@ -52,15 +52,16 @@ class SuspensionDynamics final : public OdeSystem {
                      const NeighbourSettings& neighbours,
                      const ForceBalanceSettings& force_balance = {});
   // The same with the terms given directly (tests use terms of their own); friction, if given,
-  // acts on contacts of normal stiffness normal_stiffness.
+  // acts on the contacts of the terms' contact spring.
   SuspensionDynamics(const Configuration& initial, const Control& control,
                      std::vector<std::unique_ptr<InteractionTerm>> terms,
                      const NeighbourSettings& neighbours,
                      const ForceBalanceSettings& force_balance = {},
-                     std::optional<FrictionParams> friction = std::nullopt,
-                     double normal_stiffness = 0.0);
+                     std::optional<FrictionParams> friction = std::nullopt);
 
-  std::size_t dimension() const override { return spring_offset() + 3 * slots_.size(); }
+  std::size_t dimension() const override {
+    return spring_offset() + (friction_ ? friction_->dimension() : 0);
+  }
   void rhs(double t, std::span<const double> y, std::span<double> ydot) override;
   // rhs with the force balance solved to force_balance.cg_probe_tolerance from the last main
   // solutions (which it leaves alone): CVODE's Jacobian probes.
@@ -72,7 +73,7 @@ class SuspensionDynamics final : public OdeSystem {
   // translational or a_i |Omega_i - Omega_inf|), and dt <= displacement / gamma_dot; lengths in a.
   double largest_step(std::span<const double> y, std::span<const double> ydot,
                       double displacement) const override;
-  std::size_t root_count() const override { return 2 * slots_.size(); }
+  std::size_t root_count() const override { return friction_ ? friction_->root_count() : 0; }
   void roots(double t, std::span<const double> y, std::span<double> g) override;
   void root_directions(std::span<int> direction) const override;
   void root_jumps(std::span<EventJump> jump) const override;
@@ -82,7 +83,8 @@ class SuspensionDynamics final : public OdeSystem {
                       std::vector<std::pair<std::size_t, double>>& rates) override;
 
   using EventCounts = FrictionEventCounts;
-  const EventCounts& events() const { return events_; }
+  // Friction events so far (all zero without friction).
+  const EventCounts& events() const { return friction_ ? friction_->events() : no_events_; }
   using TimeSplit = DynamicsTimeSplit;
   const TimeSplit& time_split() const { return time_; }
   bool has_friction() const { return friction_.has_value(); }
@@ -147,29 +149,11 @@ class SuspensionDynamics final : public OdeSystem {
   }
   Mat3 stresslet_sum(std::size_t term, const Eigen::VectorXd& velocity, const Mat3& e) const;
   std::size_t spring_offset() const { return 3 * particles_.size() + 1; }
-  // A slot's spring coordinates in y are continuous through every switch: friction off leaves
-  // them (frozen, no force), friction on anchors them, and the spring xi_t is their displacement
-  // from the anchor. So no switch makes y jump, and CVODE need not restart at any (M6).
-  Vec3 spring_coordinates(std::span<const double> y, std::size_t slot) const {
-    const std::size_t k = spring_offset() + 3 * slot;
-    return Vec3(y[k], y[k + 1], y[k + 2]);
+  std::span<const double> springs(std::span<const double> y) const {
+    return y.subspan(spring_offset());
   }
-  Vec3 spring(std::span<const double> y, std::size_t slot) const {
-    return spring_coordinates(y, slot) - spring_anchor_[slot];
-  }
-
-  struct SlotGeometry {
-    Vec3 separation;  // r_j - r_i, nearest image
-    Vec3 normal;
-    double distance = 0.0;
-    double normal_force = 0.0;  // k_n overlap, 0 out of contact
-  };
-  SlotGeometry slot_geometry(std::span<const Vec3> r, double strain, std::size_t slot) const;
-  // d xi / dt of a frictional slot at geometry g, from non-affine velocities and the shear rate.
-  Vec3 slot_spring_rate(std::size_t slot, const SlotGeometry& g, std::span<const double> y,
-                        const Eigen::VectorXd& velocity, double shear_rate) const;
-  void add_friction_forces(std::span<const double> y);
-  void build_slots(std::span<const Vec3> r, double strain);
+  // The frozen probes' reach of the spring slots, made again after each new layout.
+  void on_new_slots();
 
   Particles particles_;  // radius and species used; positions are in the ODE state
   LeesEdwardsBox box_;
@@ -197,32 +181,16 @@ class SuspensionDynamics final : public OdeSystem {
   std::vector<double> drag_translational_, drag_rotational_;
   std::unique_ptr<ResistanceSolver> solver_;  // only with resistance terms
 
+  // The contact spring among the terms (contact records' F_n), if any.
+  const ContactSpring* contact_spring_ = nullptr;
   // Friction (M5, M6): only with a friction term of mu > 0.
-  std::optional<CriticalLoadFriction> friction_;
-  double normal_stiffness_ = 0.0;     // k_n of the contact spring
-  NeighbourList slot_list_;           // pairs within contact reach (range 0) + skin
-  std::vector<NeighbourPair> slots_;  // the pairs owning spring slots, sorted
-  std::vector<FrictionState> slot_state_;
-  std::vector<Vec3> spring_anchor_;      // each slot's spring coordinates at its last friction on
-  std::vector<double> slot_layout_gap_;  // each slot's surface gap when the layout was built
+  std::optional<FrictionContacts> friction_;
+  EventCounts no_events_;
   std::vector<double> last_relayout_state_;
-  EventCounts events_;
   TimeSplit time_;
-  // The switches of the last on_roots whose spring rate jumps (friction on, stick to slide), for
-  // switched_rates, which takes the velocities of the last main evaluation.
-  struct SwitchedSlot {
-    std::size_t slot;
-    bool switched_on;
-  };
-  std::vector<SwitchedSlot> switched_slots_;
+  // The velocities and shear rate of the last main evaluation (switched_rates).
   Eigen::VectorXd main_velocity_;
   double main_shear_rate_ = 0.0;
-  // The share of a pair's Stokes mobility that a new spring relaxes with (switched_rates):
-  // 0.1 and 0.3 took 1.7x fewer right-hand sides on the paper's N = 2000 scene at 10 sigma0,
-  // 1 (Stokes drag alone) 1.3x (docs/performance.md).
-  static constexpr double kSwitchOnMobilityShare = 0.3;
-  std::vector<SlotGeometry> slot_geometry_;  // scratch of one evaluation
-  Mat3 friction_virial_ = Mat3::Zero();
   long neighbour_builds_before_ = 0;  // by the dynamics a restored snapshot came from
   double nan_from_strain_ = std::numeric_limits<double>::infinity();
   double spring_scale_ = IntegratorSettings{}.spring_scale;
