@@ -30,14 +30,20 @@ PairRange range_of(std::vector<const InteractionTerm*> pair_terms) {
   };
 }
 
-// Target shear stress of stress control in code units (F*/a^2); NaN under rate control.
-struct ControlValues {
-  double shear_rate = 0.0;
-  double stress = 0.0;
-};
-ControlValues control_values(const Control& c) {
-  if (const auto* rate = std::get_if<RateControl>(&c)) return {rate->shear_rate, 0.0};
-  return {0.0, std::get<StressControl>(c).shear_stress * units::sigma0};
+// The force balance of the terms' resistances: each particle's diagonal (Stokes) part, and
+// whether any term adds pair resistances.
+ForceBalance force_balance_of(const Control& control,
+                              const std::vector<std::unique_ptr<InteractionTerm>>& terms,
+                              std::span<const double> radius,
+                              const ForceBalanceSettings& settings) {
+  std::vector<double> translational(radius.size(), 0.0), rotational(radius.size(), 0.0);
+  bool with_pair_resistance = false;
+  for (const auto& t : terms) {
+    if (t->has_diagonal_resistance()) t->add_diagonal_resistance(radius, translational, rotational);
+    with_pair_resistance = with_pair_resistance || t->has_pair_resistance();
+  }
+  return ForceBalance(control, std::move(translational), std::move(rotational),
+                      with_pair_resistance, settings);
 }
 
 }  // namespace
@@ -75,27 +81,12 @@ SuspensionDynamics::SuspensionDynamics(const Configuration& initial, const Contr
       box_(initial.box),
       time0_(initial.time),
       strain0_(initial.strain),
-      control_(control),
       terms_(std::move(terms)),
       pair_terms_(pair_terms_of(terms_)),
       neighbours_(neighbours, range_of(pair_terms_)),
-      drag_translational_(particles_.size(), 0.0),
-      drag_rotational_(particles_.size(), 0.0) {
-  for (const auto& t : terms_) {
+      balance_(force_balance_of(control, terms_, particles_.radius, force_balance)) {
+  for (const auto& t : terms_)
     if (const auto* spring = dynamic_cast<const ContactSpring*>(t.get())) contact_spring_ = spring;
-    if (t->has_diagonal_resistance())
-      t->add_diagonal_resistance(particles_.radius, drag_translational_, drag_rotational_);
-    has_resistance_ = has_resistance_ || t->has_pair_resistance();
-  }
-  for (std::size_t i = 0; i < particles_.size(); ++i)
-    if (!(drag_translational_[i] > 0.0) || !(drag_rotational_[i] > 0.0))
-      throw InputError("terms.stokes_drag", "(missing)",
-                       "present: the force balance (M3) needs a resistance on every particle");
-  if (has_resistance_) solver_ = make_resistance_solver(force_balance);
-  freeze_probe_resistance_ = force_balance.freeze_probe_resistance;
-  cg_tolerance_ = force_balance.cg_tolerance;
-  shear_rate_ = control_values(control_).shear_rate;
-  velocity_.setZero(6 * static_cast<Eigen::Index>(particles_.size()));
   neighbours_.build(particles_.position, particles_.radius, box_, strain0_);
   // mu = 0 is no friction at all: no slots, no root functions, no restarts.
   if (friction && friction->mu > 0.0) {
@@ -159,11 +150,12 @@ void SuspensionDynamics::component_scales(std::span<double> scale) const {
 
 double SuspensionDynamics::largest_step(std::span<const double>, std::span<const double>,
                                         double displacement) const {
-  // velocity_ holds the non-affine velocities of the right-hand side just evaluated.
-  double fastest = std::abs(shear_rate_);
+  // The balance holds the non-affine velocities of the right-hand side just evaluated.
+  const Eigen::VectorXd& velocity = balance_.velocity();
+  double fastest = std::abs(balance_.shear_rate());
   for (std::size_t i = 0; i < particles_.size(); ++i) {
-    fastest = std::max(fastest, velocity_.segment<3>(6 * i).norm());
-    fastest = std::max(fastest, particles_.radius[i] * velocity_.segment<3>(6 * i + 3).norm());
+    fastest = std::max(fastest, velocity.segment<3>(6 * i).norm());
+    fastest = std::max(fastest, particles_.radius[i] * velocity.segment<3>(6 * i + 3).norm());
   }
   return fastest > 0.0 ? displacement / fastest : std::numeric_limits<double>::infinity();
 }
@@ -215,16 +207,16 @@ void SuspensionDynamics::evaluate(std::span<const double> y, bool want_stress) {
     contributions_.reset(particles_.size(), pair_terms_.size());
     const PairInputs in{r, particles_.radius, particles_.species, &box_, gamma};
     const bool want_virial = want_stress || is_stress_controlled();
+    const bool frozen = evaluation_ == Evaluation::frozen_probe;
     // A frozen probe needs the contact forces alone, and every pair that can touch owns a slot:
     // its loop runs over the slots, fewer than the listed pairs. Both lists are sorted, so the
     // contacts are summed in the same order either way.
-    if (frozen_ && probe_over_slots_)
+    if (frozen && probe_over_slots_)
       accumulate_pair_forces(pair_terms_, friction_->slots(), in, want_virial, contributions_, true,
                              slot_force_reach_squared_);
     else
       accumulate_pair_forces(pair_terms_, neighbours_.pairs(), in, want_virial, contributions_,
-                             frozen_,
-                             frozen_ ? force_reach_squared() : neighbours_.reach_squared());
+                             frozen, frozen ? force_reach_squared() : neighbours_.reach_squared());
   }
   // A trial state beyond the slots' skin: CVODE retries with a smaller step.
   if (friction_) {
@@ -234,23 +226,7 @@ void SuspensionDynamics::evaluate(std::span<const double> y, bool want_stress) {
     const ScopedTimer timer(time_.friction);
     friction_->add_forces(r, gamma, springs(y), contributions_);
   }
-  if (has_resistance_) {
-    if (frozen_)
-      solve_hydrodynamic_frozen();
-    else
-      solve_hydrodynamic();
-    return;
-  }
-  // Drag only: the force balance is diagonal (M3.1).
-  for (std::size_t i = 0; i < particles_.size(); ++i) {
-    velocity_.segment<3>(6 * i) = contributions_.force[i] / drag_translational_[i];
-    velocity_.segment<3>(6 * i + 3) = contributions_.torque[i] / drag_rotational_[i];
-  }
-  if (is_stress_controlled()) {
-    // sigma_xz = eta0 gamma_dot + S_C: only the solvent is proportional to the rate.
-    const double contact_xz = contact_virial_xz() / box_.volume();
-    shear_rate_ = (control_values(control_).stress - contact_xz) / units::eta0;
-  }
+  balance_.solve(contributions_, contact_virial_xz(), box_.volume(), evaluation_, time_);
 }
 
 Mat3 SuspensionDynamics::stresslet_sum(std::size_t term, const Eigen::VectorXd& velocity,
@@ -277,115 +253,6 @@ double SuspensionDynamics::contact_virial_xz() const {
   if (!friction_) return xz;
   const Mat3& w = friction_->virial();
   return xz + 0.5 * (w(0, 2) + w(2, 0));
-}
-
-void SuspensionDynamics::solve_hydrodynamic() {
-  const auto n6 = 6 * static_cast<Eigen::Index>(particles_.size());
-  std::optional<ScopedTimer> timer(std::in_place, time_.assembly);
-  resistance_.reset(drag_translational_, drag_rotational_);
-  forcing_contact_.setZero(n6);
-  forcing_strain_.setZero(n6);
-  for (std::size_t i = 0; i < particles_.size(); ++i) {
-    forcing_contact_.segment<3>(6 * i) = contributions_.force[i];
-    forcing_contact_.segment<3>(6 * i + 3) = contributions_.torque[i];
-  }
-  for (const auto& h : contributions_.hydrodynamics) {
-    resistance_.add_pair(h.i, h.j, h.resistance);
-    forcing_strain_.segment<6>(6 * h.i) += h.unit_strain.on_i;
-    forcing_strain_.segment<6>(6 * h.j) += h.unit_strain.on_j;
-  }
-  timer.emplace(time_.factorize);
-  solver_->factorize(resistance_);
-  timer.emplace(time_.solve);
-  // Any evaluation here replaces the matrix of the probes' base; rhs() validates a new base once
-  // its evaluation is complete.
-  base_.valid = false;
-  if (!is_stress_controlled()) {
-    if (!probing_) base_.forcing_contact = forcing_contact_;
-    forcing_contact_.noalias() += shear_rate_ * forcing_strain_;
-    if (!probing_) base_.forcing_norm = forcing_contact_.norm();
-    solve(forcing_contact_, velocity_, 0);
-    if (!probing_) base_.velocity = velocity_;
-    return;
-  }
-  // Stress control (M8): U = gamma_dot (U_inf + dU_E) + dU_C, sigma_xz = gamma_dot S_H + S_C.
-  const double volume = box_.volume();
-  const double contact_xz = contact_virial_xz();
-  // Stresslets by reciprocity (R_SU = R_FE^T): E_hat : (-R_SU dU) = -(R_FE : E_hat) . dU, so
-  // each part costs a dot product; only R_SE : E_hat needs a pass over the pairs.
-  double strain_stresslet_xz = 0.0;
-  for (const auto& h : contributions_.hydrodynamics)
-    strain_stresslet_xz += h.unit_strain_stresslet_xz;
-  const double stress = control_values(control_).stress;
-  if (probing_) {  // a full probe: both parts to the probes' tolerance
-    solve(forcing_strain_, velocity_strain_, 0);
-    solve(forcing_contact_, velocity_contact_, 1);
-    const double s_h =
-        units::eta0 + (strain_stresslet_xz - forcing_strain_.dot(velocity_strain_)) / volume;
-    const double s_c = (contact_xz - forcing_strain_.dot(velocity_contact_)) / volume;
-    shear_rate_ = (stress - s_c) / s_h;
-    velocity_ = shear_rate_ * velocity_strain_ + velocity_contact_;
-    return;
-  }
-  // One solve to cg_tolerance, W = R^-1 (g F_E + F_C) at the last shear rate g, and dU_E to
-  // kLooseStrainSolve times it: U = W + (gamma_dot - g) dU_E carries dU_E's error times
-  // (gamma_dot - g), small beside gamma_dot; where it is not (a start, a jump of the rate), dU_E
-  // is solved again to cg_tolerance. The scalars F_E . dU_E are CG's energy products, accurate
-  // to the square of its residual.
-  const double g = rate_guess_;
-  const double tolerance = cg_tolerance_;
-  const double loose = std::min(0.1, kLooseStrainSolve * tolerance);
-  solver_->solve_to(forcing_strain_, velocity_strain_, 0, loose);
-  combined_forcing_ = forcing_contact_;
-  combined_forcing_.noalias() += g * forcing_strain_;
-  solver_->solve(combined_forcing_, combined_velocity_, 1);
-  const double fw = forcing_strain_.dot(combined_velocity_);
-  double s_h = 0.0;
-  for (bool tight = false;; tight = true) {
-    const double fu = forcing_strain_.dot(velocity_strain_);
-    s_h = units::eta0 + (strain_stresslet_xz - fu) / volume;
-    const double s_c = (contact_xz - (fw - g * fu)) / volume;
-    shear_rate_ = (stress - s_c) / s_h;
-    if (tight || std::abs(shear_rate_ - g) * loose <= tolerance * std::abs(shear_rate_)) break;
-    solver_->solve(forcing_strain_, velocity_strain_, 0);
-  }
-  velocity_contact_ = combined_velocity_;
-  velocity_contact_.noalias() -= g * velocity_strain_;
-  velocity_ = combined_velocity_;
-  velocity_.noalias() += (shear_rate_ - g) * velocity_strain_;
-  rate_guess_ = shear_rate_;
-  // The probes' base (velocity_contact_ carries g times dU_E's error, which cancels in U).
-  base_.forcing_contact = forcing_contact_;
-  base_.velocity_contact = velocity_contact_;
-  base_.velocity_strain = velocity_strain_;
-  base_.forcing_strain = forcing_strain_;
-  base_.strain_coefficient = s_h;
-  base_.forcing_norm = forcing_contact_.norm();
-}
-
-void SuspensionDynamics::solve_hydrodynamic_frozen() {
-  const auto n6 = 6 * static_cast<Eigen::Index>(particles_.size());
-  const ScopedTimer timer(time_.solve);
-  force_change_.resize(n6);
-  for (std::size_t i = 0; i < particles_.size(); ++i) {
-    force_change_.segment<3>(6 * i) = contributions_.force[i];
-    force_change_.segment<3>(6 * i + 3) = contributions_.torque[i];
-  }
-  if (!is_stress_controlled()) {  // the rate is fixed, and so is its forcing
-    force_change_ -= base_.forcing_contact;
-    // Slot 2 is never a main solve's, so CG starts from M^-1 b; the accuracy asked is that of a
-    // full probe, relative to the whole forcing.
-    solver_->solve_probe_change(force_change_, velocity_change_, 2, base_.forcing_norm);
-    velocity_ = base_.velocity + velocity_change_;
-    return;
-  }
-  force_change_ -= base_.forcing_contact;
-  solver_->solve_probe_change(force_change_, velocity_change_, 2, base_.forcing_norm);
-  velocity_contact_ = base_.velocity_contact + velocity_change_;
-  const double contact_xz = contact_virial_xz();
-  const double s_c = (contact_xz - base_.forcing_strain.dot(velocity_contact_)) / box_.volume();
-  shear_rate_ = (control_values(control_).stress - s_c) / base_.strain_coefficient;
-  velocity_ = shear_rate_ * base_.velocity_strain + velocity_contact_;
 }
 
 namespace {
@@ -415,42 +282,37 @@ void require_finite(std::span<const double> v, std::size_t particles, const char
 void SuspensionDynamics::rhs(double t, std::span<const double> y, std::span<double> ydot) {
   require_finite(y, particles_.size(), "the state", y[strain_index()]);
   write_rates(y, ydot);
-  if (!probing_ && has_resistance_) {  // a complete main evaluation: the probes' new base
-    base_.valid = true;
-    base_.time = t;
-  }
+  if (evaluation_ == Evaluation::main) balance_.set_base(t);  // the probes' new base
   if (strain(y) >= nan_from_strain_) ydot[0] = std::numeric_limits<double>::quiet_NaN();
   require_finite(ydot, particles_.size(), "the right-hand side (a velocity or rate)", strain(y));
 }
 
 void SuspensionDynamics::jacobian_rhs(double t, std::span<const double> y, std::span<double> ydot) {
+  // The probe mode lasts for this evaluation only, whatever it throws.
   struct Probing {
-    bool& flag;
-    bool& frozen;
-    Probing(bool& f, bool& z, bool freeze) : flag(f), frozen(z) {
-      flag = true;
-      frozen = freeze;
-    }
-    ~Probing() { flag = frozen = false; }
-  } probing(probing_, frozen_,
-            freeze_probe_resistance_ && has_resistance_ && base_.valid && base_.time == t);
+    Evaluation& mode;
+    Probing(Evaluation& m, Evaluation probe) : mode(m) { mode = probe; }
+    ~Probing() { mode = Evaluation::main; }
+  } probing(evaluation_, balance_.can_freeze_at(t) ? Evaluation::frozen_probe : Evaluation::probe);
   rhs(t, y, ydot);
 }
 
 void SuspensionDynamics::write_rates(std::span<const double> y, std::span<double> ydot) {
   evaluate(y, false);
   const auto r = positions(y);
+  const Eigen::VectorXd& velocity = balance_.velocity();
+  const double shear_rate = balance_.shear_rate();
   for (std::size_t i = 0; i < particles_.size(); ++i) {
-    const Vec3 u = box_.affine_velocity(r[i], shear_rate_) + velocity_.segment<3>(6 * i);
+    const Vec3 u = box_.affine_velocity(r[i], shear_rate) + velocity.segment<3>(6 * i);
     for (int k = 0; k < 3; ++k) ydot[3 * i + k] = u[k];
   }
-  ydot[strain_index()] = shear_rate_;
+  ydot[strain_index()] = shear_rate;
   if (!friction_) return;
   const ScopedTimer timer(time_.friction);
-  friction_->write_rates(springs(y), velocity_, shear_rate_, ydot.subspan(spring_offset()));
-  if (!probing_) {
-    main_velocity_ = velocity_;
-    main_shear_rate_ = shear_rate_;
+  friction_->write_rates(springs(y), velocity, shear_rate, ydot.subspan(spring_offset()));
+  if (evaluation_ == Evaluation::main) {
+    main_velocity_ = velocity;
+    main_shear_rate_ = shear_rate;
   }
 }
 
@@ -460,7 +322,7 @@ void SuspensionDynamics::switched_rates(std::span<const double> y, double step,
   if (!friction_ || main_velocity_.size() != 6 * static_cast<Eigen::Index>(particles_.size()))
     return;
   friction_->switched_rates(positions(y), strain(y), springs(y), step, main_velocity_,
-                            main_shear_rate_, drag_translational_, rates);
+                            main_shear_rate_, balance_.translational_drag(), rates);
   for (auto& [index, rate] : rates) index += spring_offset();
 }
 
@@ -487,19 +349,19 @@ Observation SuspensionDynamics::observe(double t, std::span<const double> y, boo
   Observation o;
   o.time = t;
   o.strain = strain(y);
-  o.shear_rate = shear_rate_;
+  o.shear_rate = balance_.shear_rate();
   o.particles = particles_.size();
   o.contacts = contributions_.contacts;
   o.contacts_by_type = contributions_.contacts_by_type;
   o.largest_overlap = contributions_.largest_overlap;
   // Solvent: 2 eta0 E_inf with E_xz = E_zx = gamma_dot / 2 (M7, M1).
-  const Mat3 e = shear_rate_ * unit_shear_strain();
+  const Mat3 e = o.shear_rate * unit_shear_strain();
   o.stress_parts.push_back({"solvent", 2.0 * units::eta0 * e / units::sigma0});
   const double scale = 1.0 / (box_.volume() * units::sigma0);
   for (std::size_t k = 0; k < pair_terms_.size(); ++k) {
     Mat3 part;
     if (pair_terms_[k]->has_pair_resistance()) {
-      part = stresslet_sum(k, velocity_, e);  // -R_SU (U - U_inf) + R_SE : E (M7)
+      part = stresslet_sum(k, balance_.velocity(), e);  // -R_SU (U - U_inf) + R_SE : E (M7)
     } else {
       const Mat3& w = contributions_.virial[k];
       part = 0.5 * (w + w.transpose());
@@ -573,9 +435,7 @@ std::vector<double> SuspensionDynamics::restore(const DynamicsSnapshot& snapshot
   // The count goes on from the snapshot's, with this rebuild counted once wherever it happens.
   neighbour_builds_before_ =
       snapshot.neighbour_builds + 1 - static_cast<long>(neighbours_.build_count());
-  if (solver_) solver_->forget_history();
-  rate_guess_ = 0.0;  // the next evaluation solves both parts to cg_tolerance
-  base_.valid = false;
+  balance_.forget_history();
   main_velocity_.resize(0);
   time_ = snapshot.time_split;
   if (!friction_) return y;

@@ -8,12 +8,9 @@
 //
 // One right-hand side: keep the neighbour list valid for y (rebuild if the skin is used up; the
 // list is a cache and the result does not depend on when it was built), evaluate the pair terms
-// through the shared driver, add the friction forces, solve the force balance, write velocities.
-//   drag only:        R_FU is diagonal, U = U_inf + F / (6 pi eta0 a): no matrix is built.
-//   with lubrication: R_FU is assembled in 6x6 blocks and factorised (dynamics/resistance_solver).
-//   rate control:     one solve, R_FU dU = F_C + gamma_dot R_FE : E_hat.
-//   stress control:   two solves with one factorisation, dU_E = R^-1 R_FE : E_hat and
-//                     dU_C = R^-1 F_C, then gamma_dot = (sigma* - S_C) / S_H (M8).
+// through the shared driver, add the friction forces, solve the force balance
+// (dynamics/force_balance), write the rates. CVODE's Jacobian probes (jacobian_rhs) are the same
+// evaluation in a probe mode (Evaluation), which the force balance and the pair loop read.
 #include <limits>
 #include <memory>
 #include <optional>
@@ -24,9 +21,9 @@
 
 #include "thicken/dynamics/contributions.hpp"
 #include "thicken/dynamics/dynamics_snapshot.hpp"
+#include "thicken/dynamics/force_balance.hpp"
 #include "thicken/dynamics/friction_contacts.hpp"
 #include "thicken/dynamics/observation.hpp"
-#include "thicken/dynamics/resistance_matrix.hpp"
 #include "thicken/dynamics/resistance_solver.hpp"
 #include "thicken/integrate/integrator_settings.hpp"
 #include "thicken/integrate/ode_system.hpp"
@@ -112,7 +109,7 @@ class SuspensionDynamics final : public OdeSystem {
   void inject_nan_from_strain(double strain) { nan_from_strain_ = strain; }
   std::size_t strain_index() const { return 3 * particles_.size(); }
   double strain(std::span<const double> y) const { return y[strain_index()]; }
-  bool is_stress_controlled() const { return std::holds_alternative<StressControl>(control_); }
+  bool is_stress_controlled() const { return balance_.is_stress_controlled(); }
 
   // Stress by part, shear rate, contact statistics, largest overlap at (t, y); per-contact
   // records too when want_contacts.
@@ -127,9 +124,9 @@ class SuspensionDynamics final : public OdeSystem {
   long neighbour_builds() const {
     return neighbour_builds_before_ + static_cast<long>(neighbours_.build_count());
   }
-  bool has_resistance_terms() const { return has_resistance_; }
+  bool has_resistance_terms() const { return balance_.has_pair_resistance(); }
   const ResistanceSolverStatistics* solver_statistics() const {
-    return solver_ ? &solver_->statistics() : nullptr;
+    return balance_.solver_statistics();
   }
 
  private:
@@ -137,16 +134,8 @@ class SuspensionDynamics final : public OdeSystem {
   // Everything a right-hand side or an observation needs: forces, velocities, rate, stress parts.
   void evaluate(std::span<const double> y, bool want_stress);
   void write_rates(std::span<const double> y, std::span<double> ydot);
-  void solve_hydrodynamic();
-  // A probe with the resistance of the last main evaluation (ForceBalanceSettings).
-  void solve_hydrodynamic_frozen();
+  // The xz part of the rate-independent virial sum (contact and spring terms, not / V).
   double contact_virial_xz() const;
-  void solve(const Eigen::VectorXd& b, Eigen::VectorXd& x, int slot) {
-    if (probing_)
-      solver_->solve_probe(b, x, slot);
-    else
-      solver_->solve(b, x, slot);
-  }
   Mat3 stresslet_sum(std::size_t term, const Eigen::VectorXd& velocity, const Mat3& e) const;
   std::size_t spring_offset() const { return 3 * particles_.size() + 1; }
   std::span<const double> springs(std::span<const double> y) const {
@@ -159,7 +148,6 @@ class SuspensionDynamics final : public OdeSystem {
   LeesEdwardsBox box_;
   double time0_;
   double strain0_;
-  Control control_;
   std::vector<std::unique_ptr<InteractionTerm>> terms_;
   std::vector<const InteractionTerm*> pair_terms_;
   // A frozen probe needs the forces of the terms without a pair resistance only (the contact
@@ -176,10 +164,9 @@ class SuspensionDynamics final : public OdeSystem {
   bool probe_over_slots_ = false;
   std::vector<double> slot_force_reach_squared_;
   std::size_t force_reach_build_ = 0;  // the build it belongs to (builds count from 1)
-  bool has_resistance_ = false;
   NeighbourList neighbours_;
-  std::vector<double> drag_translational_, drag_rotational_;
-  std::unique_ptr<ResistanceSolver> solver_;  // only with resistance terms
+  ForceBalance balance_;
+  Evaluation evaluation_ = Evaluation::main;  // jacobian_rhs sets a probe's for its evaluation
 
   // The contact spring among the terms (contact records' F_n), if any.
   const ContactSpring* contact_spring_ = nullptr;
@@ -194,33 +181,8 @@ class SuspensionDynamics final : public OdeSystem {
   long neighbour_builds_before_ = 0;  // by the dynamics a restored snapshot came from
   double nan_from_strain_ = std::numeric_limits<double>::infinity();
   double spring_scale_ = IntegratorSettings{}.spring_scale;
-  bool probing_ = false;  // inside jacobian_rhs
-  bool freeze_probe_resistance_ = false;
-  bool frozen_ = false;  // this probe keeps the resistance of the last main evaluation
-  // The last main evaluation of the force balance, around which probes linearise: its time, its
-  // contact forcing and velocities, and the stress-control coefficient S_H.
-  struct ProbeBase {
-    bool valid = false;
-    double time = 0.0;
-    Eigen::VectorXd forcing_contact, velocity_contact, velocity_strain, forcing_strain, velocity;
-    double strain_coefficient = 0.0;
-    double forcing_norm = 0.0;  // |F| of the main solve (the contact one under stress control)
-  } base_;
-  Eigen::VectorXd force_change_, velocity_change_;
-
   // Scratch of one evaluation, reused: no allocation per right-hand side once sized.
   Contributions contributions_;
-  ResistanceMatrix resistance_;
-  Eigen::VectorXd forcing_contact_, forcing_strain_;    // F_C and R_FE : E_hat (6N)
-  Eigen::VectorXd velocity_contact_, velocity_strain_;  // their solutions (non-affine, 6N)
-  // Stress control's accurate solve, for g F_E + F_C at the last shear rate g, and its solution.
-  Eigen::VectorXd combined_forcing_, combined_velocity_;
-  // dU_E is solved to this times cg_tolerance (at most 0.1) when the rate changes little.
-  static constexpr double kLooseStrainSolve = 100.0;
-  double cg_tolerance_ = 1e-8;
-  double rate_guess_ = 0.0;   // g: the last main evaluation's shear rate (0: none)
-  Eigen::VectorXd velocity_;  // total non-affine velocity (6N)
-  double shear_rate_ = 0.0;
 };
 
 }  // namespace thicken
