@@ -80,9 +80,9 @@ class DirectSolver final : public ResistanceSolver {
   std::vector<Eigen::Index> outer_, inner_;
 };
 
-// Block-Jacobi preconditioned conjugate gradient, matrix-free over the 6x6 blocks, warm-started
-// from the last solution of the same slot. The blocks are copied once per matrix into block rows
-// (both triangles, diagonal first), so every product is a vectorised 6x6 kernel with no
+// Conjugate gradient preconditioned by the lagged factor, matrix-free over the 6x6 blocks,
+// warm-started from the last solution of the same slot. The blocks are copied once per matrix into
+// block rows (both triangles, diagonal first), so every product is a vectorised 6x6 kernel with no
 // transposed access: 1.75x faster solves than multiplying the stored upper triangle.
 class ConjugateGradient final : public ResistanceSolver {
  public:
@@ -90,49 +90,38 @@ class ConjugateGradient final : public ResistanceSolver {
   // iteration cap alone at N = 2000 and as fast as 1 or 4 at N = 500 (docs/performance.md).
   static constexpr double kStaleFactorisations = 2.0;
   explicit ConjugateGradient(const ForceBalanceSettings& s)
-      : settings_(s),
-        lagged_(s.cg_preconditioner == CgPreconditioner::lagged_ldlt),
-        single_(s.factor_precision == FactorPrecision::single ||
-                (s.factor_precision == FactorPrecision::automatic &&
-                 s.cg_tolerance >= kSingleFactorTolerance)),
-        factor_(single_) {}
+      : settings_(s), single_(s.cg_tolerance >= kSingleFactorTolerance), factor_(single_) {}
   std::string_view name() const override { return "cg"; }
 
   void factorize(const ResistanceMatrix& r) override {
     const auto t0 = Clock::now();
     const std::size_t n = r.particles();
-    if (lagged_) {
-      // Refactorise when the factor has aged: the iterations its staleness has cost since it was
-      // made add up to kStaleFactorisations factorisations (rent or buy), or the last main solve
-      // needed more than cg_refresh_iterations, or there is none for this size yet. Costs are
-      // counted in operations, not timed, so runs stay deterministic.
-      if (factor_.particles() != n ||
-          stale_iterations_ >= kStaleFactorisations * factorisation_in_iterations_ ||
-          last_main_iterations_ > settings_.cg_refresh_iterations) {
-        // Whether to drop weak couplings is decided once per size (and history), from the fill
-        // an exact factor would have.
-        if (factor_.particles() != n || !drop_decided_) {
-          drop_decided_ = true;
-          drop_couplings_ = settings_.factor_drop_coupling > 0.0 &&
-                            static_cast<double>(BlockLdlt::exact_factor_blocks(r)) >
-                                kSparseFactorFill * static_cast<double>(r.off_diagonal().size());
-        }
-        if (drop_couplings_) {
-          sparse_.sparsified(r, settings_.factor_drop_coupling);
-          factor_.compute(sparse_);
-        } else {
-          factor_.compute(r);
-        }
-        ++stats_.factorizations;
-        stats_.factor_non_zeros = 36 * (2 * factor_.factor_blocks() + n);
-        last_main_iterations_ = 0;
-        stale_iterations_ = 0.0;
-        factorisation_in_iterations_ = factor_.cost_in_iterations(r.off_diagonal().size());
+    // Refactorise when the factor has aged: the iterations its staleness has cost since it was
+    // made add up to kStaleFactorisations factorisations (rent or buy), or the last main solve
+    // needed more than cg_refresh_iterations, or there is none for this size yet. Costs are
+    // counted in operations, not timed, so runs stay deterministic.
+    if (factor_.particles() != n ||
+        stale_iterations_ >= kStaleFactorisations * factorisation_in_iterations_ ||
+        last_main_iterations_ > settings_.cg_refresh_iterations) {
+      // Whether to drop weak couplings is decided once per size (and history), from the fill
+      // an exact factor would have.
+      if (factor_.particles() != n || !drop_decided_) {
+        drop_decided_ = true;
+        drop_couplings_ = settings_.factor_drop_coupling > 0.0 &&
+                          static_cast<double>(BlockLdlt::exact_factor_blocks(r)) >
+                              kSparseFactorFill * static_cast<double>(r.off_diagonal().size());
       }
-    } else {
-      inverse_diagonal_.resize(n);
-      for (std::size_t p = 0; p < n; ++p)
-        inverse_diagonal_[p] = r.diagonal()[p].llt().solve(Mat6::Identity());
+      if (drop_couplings_) {
+        sparse_.sparsified(r, settings_.factor_drop_coupling);
+        factor_.compute(sparse_);
+      } else {
+        factor_.compute(r);
+      }
+      ++stats_.factorizations;
+      stats_.factor_non_zeros = 36 * (2 * factor_.factor_blocks() + n);
+      last_main_iterations_ = 0;
+      stale_iterations_ = 0.0;
+      factorisation_in_iterations_ = factor_.cost_in_iterations(r.off_diagonal().size());
     }
     // Block rows: count, prefix sum, fill.
     row_begin_.assign(n + 1, 0);
@@ -184,7 +173,7 @@ class ConjugateGradient final : public ResistanceSolver {
 
   void solve_probe_change(const Eigen::VectorXd& b, Eigen::VectorXd& x, int slot,
                           double reference_norm) override {
-    if (!(lagged_ && settings_.probe_solve == ProbeSolve::lagged_factor))
+    if (settings_.probe_solve != ProbeSolve::lagged_factor)
       return solve_probe(b, x, slot, reference_norm);
     const auto t0 = Clock::now();
     precondition(b, x);
@@ -256,22 +245,17 @@ class ConjugateGradient final : public ResistanceSolver {
     }
   }
   void precondition(const Eigen::VectorXd& r, Eigen::VectorXd& z) const {
-    if (lagged_) return single_ ? factor_.apply_single(r, z) : factor_.apply(r, z);
-    z.resize(r.size());
-    for (std::size_t p = 0; p < inverse_diagonal_.size(); ++p)
-      z.segment<6>(6 * p).noalias() = inverse_diagonal_[p] * r.segment<6>(6 * p);
+    return single_ ? factor_.apply_single(r, z) : factor_.apply(r, z);
   }
 
   ForceBalanceSettings settings_;
-  bool lagged_;
-  bool single_;  // the factor applied in single precision (FactorPrecision)
+  bool single_;  // the factor applied in single precision (kSingleFactorTolerance)
   BlockLdlt factor_;
   int last_main_iterations_ = 0;
   ResistanceMatrix sparse_;  // R without its weak couplings, factorised instead of R
   bool drop_decided_ = false, drop_couplings_ = false;
   double stale_iterations_ = 0.0;             // iterations beyond one per solve since the factor
   double factorisation_in_iterations_ = 0.0;  // what a factorisation costs, in CG iterations
-  std::vector<Mat6> inverse_diagonal_;
   std::vector<std::size_t> row_begin_, fill_;
   std::vector<std::uint32_t> column_;
   std::vector<Mat6> block_;
@@ -291,24 +275,8 @@ std::string_view linear_solver_name(LinearSolverKind kind) {
   return "unknown";
 }
 
-std::string_view cg_preconditioner_name(CgPreconditioner kind) {
-  return kind == CgPreconditioner::lagged_ldlt ? "lagged_ldlt" : "block_jacobi";
-}
-
 std::string_view probe_solve_name(ProbeSolve kind) {
   return kind == ProbeSolve::lagged_factor ? "lagged_factor" : "cg";
-}
-
-std::string_view factor_precision_name(FactorPrecision kind) {
-  switch (kind) {
-    case FactorPrecision::single:
-      return "single";
-    case FactorPrecision::double_:
-      return "double";
-    case FactorPrecision::automatic:
-      break;
-  }
-  return "automatic";
 }
 
 std::unique_ptr<ResistanceSolver> make_resistance_solver(const ForceBalanceSettings& settings) {

@@ -118,10 +118,6 @@ Rule<std::string> one_of(std::vector<std::string_view> choices) {
           std::move(allowed)};
 }
 
-Rule<bool> boolean() {
-  return {[](const bool&) { return true; }, "true or false"};
-}
-
 Rule<std::string> non_empty_path() {
   return {[](const std::string& s) { return !s.empty(); }, "a non-empty path (a string)"};
 }
@@ -374,20 +370,9 @@ constexpr std::array<std::pair<std::string_view, LinearSolverKind>, 2> linear_so
     {"cg", LinearSolverKind::cg},
 }};
 
-constexpr std::array<std::pair<std::string_view, CgPreconditioner>, 2> cg_preconditioner_names = {{
-    {"block_jacobi", CgPreconditioner::block_jacobi},
-    {"lagged_ldlt", CgPreconditioner::lagged_ldlt},
-}};
-
 constexpr std::array<std::pair<std::string_view, ProbeSolve>, 2> probe_solve_names = {{
     {"lagged_factor", ProbeSolve::lagged_factor},
     {"cg", ProbeSolve::cg},
-}};
-
-constexpr std::array<std::pair<std::string_view, FactorPrecision>, 3> factor_precision_names = {{
-    {"automatic", FactorPrecision::automatic},
-    {"single", FactorPrecision::single},
-    {"double", FactorPrecision::double_},
 }};
 
 constexpr std::array<std::pair<std::string_view, IntegrationMethod>, 4> method_names = {{
@@ -570,8 +555,7 @@ IntegratorSettings parse_integrator(const TableReader& top) {
 ForceBalanceSettings parse_force_balance(const TableReader& top) {
   const auto t = top.table("force_balance",
                            {"solver", "cg_tolerance", "cg_probe_tolerance", "cg_max_iterations",
-                            "cg_preconditioner", "cg_refresh_iterations", "freeze_probe_resistance",
-                            "probe_solve", "factor_drop_coupling", "factor_precision"});
+                            "cg_refresh_iterations", "probe_solve", "factor_drop_coupling"});
   ForceBalanceSettings s;
   s.cg_tolerance = s.cg_probe_tolerance = 0.0;  // not given: parse_scene derives them from rtol
   if (!t) return s;
@@ -579,17 +563,11 @@ ForceBalanceSettings parse_force_balance(const TableReader& top) {
   s.cg_tolerance = t->get<double>("cg_tolerance", number(open(0.0, 1.0)), 0.0);
   s.cg_probe_tolerance = t->get<double>("cg_probe_tolerance", number(open(0.0, 1.0)), 0.0);
   s.cg_max_iterations = t->get<int>("cg_max_iterations", integer(at_least(1)), s.cg_max_iterations);
-  s.cg_preconditioner =
-      get_choice(*t, "cg_preconditioner", cg_preconditioner_names, s.cg_preconditioner);
   s.cg_refresh_iterations =
       t->get<int>("cg_refresh_iterations", integer(at_least(1)), s.cg_refresh_iterations);
-  s.freeze_probe_resistance =
-      t->get<bool>("freeze_probe_resistance", boolean(), s.freeze_probe_resistance);
   s.probe_solve = get_choice(*t, "probe_solve", probe_solve_names, s.probe_solve);
   s.factor_drop_coupling =
       t->get<double>("factor_drop_coupling", number(closed_open(0.0, 1.0)), s.factor_drop_coupling);
-  s.factor_precision =
-      get_choice(*t, "factor_precision", factor_precision_names, s.factor_precision);
   return s;
 }
 
@@ -765,14 +743,9 @@ nlohmann::json to_json(const RunSetup& setup) {
         {"cg_tolerance", setup.force_balance.cg_tolerance},
         {"cg_probe_tolerance", setup.force_balance.cg_probe_tolerance},
         {"cg_max_iterations", setup.force_balance.cg_max_iterations},
-        {"cg_preconditioner",
-         std::string(cg_preconditioner_name(setup.force_balance.cg_preconditioner))},
         {"cg_refresh_iterations", setup.force_balance.cg_refresh_iterations},
-        {"freeze_probe_resistance", setup.force_balance.freeze_probe_resistance},
         {"probe_solve", std::string(probe_solve_name(setup.force_balance.probe_solve))},
-        {"factor_drop_coupling", setup.force_balance.factor_drop_coupling},
-        {"factor_precision",
-         std::string(factor_precision_name(setup.force_balance.factor_precision))}}},
+        {"factor_drop_coupling", setup.force_balance.factor_drop_coupling}}},
       {"run",
        {{"strain", setup.strain},
         {"output_interval", setup.output.interval},

@@ -1,8 +1,8 @@
 #pragma once
 // Solvers for R_FU x = b (M3), R symmetric positive definite (docs/performance.md measures them):
 //   ldlt    Eigen's SimplicialLDLT (AMD ordering); symbolic analysis reused while the pattern holds
-//   cg      conjugate gradient, block-Jacobi (6x6) preconditioned, matrix-free over the blocks,
-//           warm-started from the previous solution of the same right-hand side slot
+//   cg      conjugate gradient, preconditioned by a lagged exact factor, matrix-free over the
+//           blocks, warm-started from the previous solution of the same right-hand side slot
 #include <cstddef>
 #include <memory>
 #include <string_view>
@@ -15,31 +15,26 @@
 namespace thicken {
 
 enum class LinearSolverKind { ldlt, cg };
-// CG's preconditioner: the 6x6 diagonal blocks of the current matrix, or an exact block LDL^T
-// of an earlier matrix (dynamics/block_ldlt.hpp), refactorised once its staleness has cost two
-// factorisations in extra CG iterations, or a main solve needed more than cg_refresh_iterations:
-// R drifts slowly, so the factor of a matrix hundreds of right-hand sides old still brings CG to
-// 1e-8 in about five iterations (docs/performance.md, "Preconditioners").
-enum class CgPreconditioner { block_jacobi, lagged_ldlt };
+// CG's preconditioner is an exact block LDL^T of an earlier matrix (dynamics/block_ldlt.hpp),
+// refactorised once its staleness has cost two factorisations in extra CG iterations, or a main
+// solve needed more than cg_refresh_iterations: R drifts slowly, so the factor of a matrix
+// hundreds of right-hand sides old still brings CG to 1e-8 in about five iterations (1.7x faster
+// than the 6x6 block diagonal; docs/performance.md, "Preconditioners").
 // How a frozen probe (freeze_probe_resistance) solves for the change of its forcing:
-//   lagged_factor  one application of CG's lagged LDL^T (with cg_preconditioner = lagged_ldlt;
-//                  otherwise as cg): J v with the factor's older R in place of R, an error of
-//                  the size of the factor's staleness (a few CG iterations' worth), far below the
-//                  frozen probe's own; a third of cg's cost (docs/performance.md,
-//                  "Preconditioners")
+//   lagged_factor  one application of CG's lagged LDL^T: J v with the factor's older R in place
+//                  of R, an error of the size of the factor's staleness (a few CG iterations'
+//                  worth), far below the frozen probe's own; a third of cg's cost
+//                  (docs/performance.md, "Preconditioners")
 //   cg             CG to cg_probe_tolerance from the factor's answer
 enum class ProbeSolve { cg, lagged_factor };
 
 // The arithmetic of the lagged factor's applications (as CG's preconditioner and as the probes'
-// lagged_factor solve); the factorisation itself is always in double:
-//   single  the factor rounded to float: about 1e-7 relative error, far below its staleness at
-//           the scenes' CG tolerances, and half the memory traffic: 1.4x faster solves on one
-//           species at N = 2000, whose factor outgrows the caches (docs/performance.md,
-//           "Preconditioners"). Below a tolerance of about 1e-6 its rounding costs an iteration per
-//           solve, which the refresh rule counts as staleness.
-//   double  the factor as computed
-//   automatic  single where cg_tolerance >= kSingleFactorTolerance, else double
-enum class FactorPrecision { automatic, single, double_ };
+// lagged_factor solve); the factorisation itself is always in double. Where cg_tolerance is at
+// least kSingleFactorTolerance the factor is applied rounded to float: about 1e-7 relative error,
+// far below its staleness at the scenes' CG tolerances, and half the memory traffic: 1.4x faster
+// solves on one species at N = 2000, whose factor outgrows the caches (docs/performance.md,
+// "Preconditioners"). Below, its rounding would cost an iteration per solve, so it is applied as
+// computed (the accuracy study's reference).
 inline constexpr double kSingleFactorTolerance = 1e-6;
 
 // Above this fill (the exact factor's off-diagonal blocks per off-diagonal block of R) the lagged
@@ -58,10 +53,9 @@ struct ForceBalanceSettings {
   // below rtol keeps J v accurate. In (0, 1). Scene files default it to
   // max(cg_tolerance, 0.01 rtol) (io/scene_file); here it equals cg_tolerance.
   double cg_probe_tolerance = 1e-8;
-  int cg_max_iterations = 10000;                                       // >= 1
-  CgPreconditioner cg_preconditioner = CgPreconditioner::lagged_ldlt;  // 1.7x (performance.md)
-  int cg_refresh_iterations = 10;  // lagged_ldlt: refactorise after a main solve took more, >= 1
-  // lagged_ldlt: where the exact factor fills R's pattern more than kSparseFactorFill times (the
+  int cg_max_iterations = 10000;   // >= 1
+  int cg_refresh_iterations = 10;  // refactorise after a main solve took more, >= 1
+  // Where the exact factor fills R's pattern more than kSparseFactorFill times (the
   // dense pair graphs of one species), factorise instead R without the pairs coupled more weakly
   // than this (max|R_ij| / sqrt(max|R_ii| max|R_jj|)): 2-3x faster on one-species N = 2000
   // scenes, where CG makes up the dropped couplings (docs/performance.md, "Preconditioners"). In
@@ -74,13 +68,12 @@ struct ForceBalanceSettings {
   // false: probes evaluate the full right-hand side.
   bool freeze_probe_resistance = true;
   ProbeSolve probe_solve = ProbeSolve::lagged_factor;
-  FactorPrecision factor_precision = FactorPrecision::automatic;
 };
 
 struct ResistanceSolverStatistics {
   long matrix_setups = 0;     // matrices prepared for solves (factorize() calls)
   long factorizations = 0;    // numeric factors made: one per matrix for ldlt, llt and cholmod; the
-                              // lagged factor's refreshes for cg (none with block Jacobi)
+                              // lagged factor's refreshes for cg
   long pattern_analyses = 0;  // symbolic analyses of the direct solvers (a new sparsity pattern)
   long solves = 0;
   long cg_iterations = 0;            // passes over the matrix (paired solves share one pass)
@@ -155,8 +148,6 @@ class ResistanceSolver {
 
 std::unique_ptr<ResistanceSolver> make_resistance_solver(const ForceBalanceSettings& settings);
 std::string_view linear_solver_name(LinearSolverKind kind);
-std::string_view cg_preconditioner_name(CgPreconditioner kind);
 std::string_view probe_solve_name(ProbeSolve kind);
-std::string_view factor_precision_name(FactorPrecision kind);
 
 }  // namespace thicken

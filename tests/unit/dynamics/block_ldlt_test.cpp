@@ -66,7 +66,6 @@ TEST(BlockLdlt, AsLaggedPreconditionerItIsReusedWhileItWorksAndRefreshedWhenItDo
   const Configuration c = dense_configuration(150, 0.5, 5);
   ForceBalanceSettings s;
   s.factor_drop_coupling = 0.0;  // the exact factor (dropping: ResistanceSolver tests)
-  s.cg_preconditioner = CgPreconditioner::lagged_ldlt;
   s.cg_refresh_iterations = 10;
   auto solver = make_resistance_solver(s);
   const Eigen::VectorXd b = Eigen::VectorXd::Random(6 * 150);
@@ -109,8 +108,7 @@ TEST(BlockLdlt, AsLaggedPreconditionerItIsReusedWhileItWorksAndRefreshedWhenItDo
 TEST(BlockLdlt, AsLaggedPreconditionerItIsRefreshedOnceItsStalenessHasCostTwoFactorisations) {
   const Configuration c = dense_configuration(150, 0.5, 5);
   ForceBalanceSettings s;
-  s.factor_drop_coupling = 0.0;  // the exact factor (dropping: ResistanceSolver tests)
-  s.cg_preconditioner = CgPreconditioner::lagged_ldlt;
+  s.factor_drop_coupling = 0.0;    // the exact factor (dropping: ResistanceSolver tests)
   s.cg_refresh_iterations = 1000;  // the iteration cap out of the way
   auto solver = make_resistance_solver(s);
   const ResistanceMatrix m0 = assemble(c, 0.2);

@@ -88,13 +88,9 @@ TEST(ForceBalance, LinearSolversAgreeWithADenseSolve) {
   const Eigen::MatrixXd d = dense(m);
   const Eigen::VectorXd b = Eigen::VectorXd::Random(d.rows());
   const Eigen::VectorXd reference = d.llt().solve(b);
-  for (auto [kind, preconditioner] :
-       {std::pair{LinearSolverKind::ldlt, CgPreconditioner::block_jacobi},
-        std::pair{LinearSolverKind::cg, CgPreconditioner::block_jacobi},
-        std::pair{LinearSolverKind::cg, CgPreconditioner::lagged_ldlt}}) {
+  for (LinearSolverKind kind : {LinearSolverKind::ldlt, LinearSolverKind::cg}) {
     ForceBalanceSettings s;
     s.solver = kind;
-    s.cg_preconditioner = preconditioner;
     s.cg_tolerance = 1e-12;
     auto solver = make_resistance_solver(s);
     solver->factorize(m);
@@ -109,19 +105,25 @@ TEST(ForceBalance, LinearSolversAgreeWithADenseSolve) {
 
 TEST(ForceBalance, ProbeSolvesMeetTheirLooserToleranceAndLeaveTheMainSolvesAlone) {
   const Configuration c = dense_configuration(150, 0.5, 5);
-  const ResistanceMatrix m = assemble(c, 0.2);
+  Configuration moved = c;
+  for (auto& r : moved.particles.position) r += 2e-3 * Vec3::Random();
+  const ResistanceMatrix older = assemble(c, 0.2), m = assemble(moved, 0.2);
   const Eigen::MatrixXd d = dense(m);
   const Eigen::VectorXd b = Eigen::VectorXd::Random(d.rows());
   ForceBalanceSettings s;
   s.solver = LinearSolverKind::cg;
   s.cg_probe_tolerance = 1e-4;
-  // The block diagonal: with the (fresh, exact) factor one iteration would meet any tolerance.
-  s.cg_preconditioner = CgPreconditioner::block_jacobi;
+  s.factor_drop_coupling = 0.0;
   auto with_probes = make_resistance_solver(s);
   auto without = make_resistance_solver(s);
-  with_probes->factorize(m);
-  without->factorize(m);
   Eigen::VectorXd x, y, probe;
+  // The factor of an older matrix, so that CG iterates: with a fresh, exact factor one
+  // iteration would meet any tolerance.
+  for (auto* solver : {with_probes.get(), without.get()}) {
+    solver->factorize(older);
+    solver->solve(b, x);
+    solver->factorize(m);  // the older factor is kept
+  }
   with_probes->solve(b, x);
   without->solve(b, y);
   // A probe of a nearby right-hand side: to its tolerance, from the main solution.
@@ -139,9 +141,10 @@ TEST(ForceBalance, ProbeSolvesMeetTheirLooserToleranceAndLeaveTheMainSolvesAlone
   EXPECT_EQ(x, y);
 }
 
-// FactorPrecision: automatic applies the lagged factor in single precision where cg_tolerance
-// leaves room for its rounding (the scenes' 0.01 rtol), in double below kSingleFactorTolerance;
-// either way CG reaches its tolerance, and at 1e-5 the single factor costs no extra iteration.
+// The lagged factor is applied in single precision where cg_tolerance leaves room for its rounding
+// (the scenes' 0.01 rtol), in double below kSingleFactorTolerance; either way CG reaches its
+// tolerance. A probe's change is one application of the same (older) factor at both tolerances,
+// so the two differ by the single factor's rounding alone.
 TEST(ForceBalance, TheLaggedFactorIsAppliedInSinglePrecisionWhereTheToleranceAllows) {
   const Configuration c = dense_configuration(150, 0.5, 5);
   Configuration moved = c;
@@ -154,10 +157,9 @@ TEST(ForceBalance, TheLaggedFactorIsAppliedInSinglePrecisionWhereTheToleranceAll
     Eigen::VectorXd x, probe;
     long iterations;
   };
-  auto run = [&](FactorPrecision precision, double tolerance) {
+  auto run = [&](double tolerance) {
     ForceBalanceSettings s;
     s.cg_tolerance = s.cg_probe_tolerance = tolerance;
-    s.factor_precision = precision;
     s.factor_drop_coupling = 0.0;
     auto solver = make_resistance_solver(s);
     Result r;
@@ -170,19 +172,16 @@ TEST(ForceBalance, TheLaggedFactorIsAppliedInSinglePrecisionWhereTheToleranceAll
     r.iterations = solver->statistics().cg_iterations;
     return r;
   };
-  const Result automatic = run(FactorPrecision::automatic, 1e-5);
-  const Result single = run(FactorPrecision::single, 1e-5);
-  const Result exact = run(FactorPrecision::double_, 1e-5);
-  EXPECT_EQ(automatic.probe, single.probe);
+  ASSERT_GE(1e-5, kSingleFactorTolerance);
+  ASSERT_LT(1e-8, kSingleFactorTolerance);
+  const Result single = run(1e-5);
+  const Result exact = run(1e-8);
   const double rounding = (single.probe - exact.probe).norm() / exact.probe.norm();
   EXPECT_LT(rounding, 1e-5);
   EXPECT_GT(rounding, 1e-10) << "the probe was not solved in single precision";
-  EXPECT_EQ(single.iterations, exact.iterations);
-  // Below kSingleFactorTolerance automatic is double.
-  const Result tight = run(FactorPrecision::automatic, 1e-8);
-  const Result tight_double = run(FactorPrecision::double_, 1e-8);
-  EXPECT_EQ(tight.probe, tight_double.probe);
-  EXPECT_EQ(tight.x, tight_double.x);
+  // The same at a tolerance just below the threshold: double, to round-off.
+  const Result just_below = run(0.9 * kSingleFactorTolerance);
+  EXPECT_EQ(just_below.probe, exact.probe);
 }
 
 // A frozen probe's change of forcing (ProbeSolve): with lagged_factor, one application of the

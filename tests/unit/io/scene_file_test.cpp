@@ -553,18 +553,6 @@ TEST(SceneFile, ProbeSolveDefaultsToTheLaggedFactor) {
 }
 
 // The lagged factor's precision: automatic unless told, named in the echo, checked by name.
-TEST(SceneFile, FactorPrecisionDefaultsToAutomatic) {
-  const RunSetup plain = parse_scene(kStressScene, "test.toml");
-  EXPECT_EQ(plain.force_balance.factor_precision, FactorPrecision::automatic);
-  EXPECT_EQ(to_json(plain)["force_balance"]["factor_precision"], "automatic");
-  const RunSetup given =
-      parse_scene(with("cg_tolerance = 1e-10", "factor_precision = \"double\""), "test.toml");
-  EXPECT_EQ(given.force_balance.factor_precision, FactorPrecision::double_);
-  EXPECT_EQ(to_json(given)["force_balance"]["factor_precision"], "double");
-  EXPECT_TRUE(refused(with("cg_tolerance = 1e-10", "factor_precision = \"half\""),
-                      "force_balance.factor_precision", "\"half\""));
-}
-
 TEST(SceneFile, FrictionWithMuZeroIsNoTermAndNeedsTheContactSpring) {
   const RunSetup none = parse_scene(with("mu = 0.5", "mu = 0"), "test.toml");
   for (const auto& t : none.scene.terms) EXPECT_FALSE(std::holds_alternative<FrictionParams>(t));
