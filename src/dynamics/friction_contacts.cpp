@@ -239,15 +239,17 @@ EventJump FrictionContacts::on_roots(std::span<const double> springs, std::span<
   return jump;
 }
 
-double FrictionContacts::spring_scale(double factor) const {
-  return factor *
-         std::max(law_.coulomb_limit(law_.critical_load()),
-                  law_.params().mu * law_.critical_load()) /
-         law_.tangential_stiffness();
+// A spring is accurate relative to (a multiple of) its length at the Coulomb limit of the critical
+// load.
+void FrictionContacts::component_scales(std::span<double> scale) const {
+  const double length =
+      spring_scale_ *
+      std::max(law_.coulomb_limit(law_.critical_load()), law_.params().mu * law_.critical_load()) /
+      law_.tangential_stiffness();
+  std::fill(scale.begin(), scale.end(), length);
 }
 
-void FrictionContacts::count_frictional(std::span<const Vec3> r, double strain,
-                                        Observation& o) const {
+void FrictionContacts::observe(std::span<const Vec3> r, double strain, Observation& o) const {
   o.has_friction = true;
   for (std::size_t k = 0; k < slots_.size(); ++k) {
     if (state_[k] == FrictionState::frictionless) continue;

@@ -8,6 +8,7 @@
 #include "thicken/core/error.hpp"
 #include "thicken/core/stopwatch.hpp"
 #include "thicken/core/units.hpp"
+#include "thicken/dynamics/make_stateful_contact_laws.hpp"
 #include "thicken/terms/contact_spring.hpp"
 #include "thicken/terms/make_terms.hpp"
 
@@ -70,13 +71,13 @@ SuspensionDynamics::SuspensionDynamics(const Configuration& initial, const Scene
                                        const NeighbourSettings& neighbours,
                                        const ForceBalanceSettings& force_balance)
     : SuspensionDynamics(initial, scene.control, make_terms(scene.terms), neighbours, force_balance,
-                         find_term<FrictionParams>(scene.terms)) {}
+                         scene.terms) {}
 
 SuspensionDynamics::SuspensionDynamics(const Configuration& initial, const Control& control,
                                        std::vector<std::unique_ptr<InteractionTerm>> terms,
                                        const NeighbourSettings& neighbours,
                                        const ForceBalanceSettings& force_balance,
-                                       std::optional<FrictionParams> friction)
+                                       const std::vector<TermParams>& stateful_terms)
     : particles_(initial.particles),
       box_(initial.box),
       time0_(initial.time),
@@ -88,34 +89,61 @@ SuspensionDynamics::SuspensionDynamics(const Configuration& initial, const Contr
   for (const auto& t : terms_)
     if (const auto* spring = dynamic_cast<const ContactSpring*>(t.get())) contact_spring_ = spring;
   neighbours_.build(particles_.position, particles_.radius, box_, strain0_);
-  // mu = 0 is no friction at all: no slots, no root functions, no restarts.
-  if (friction && friction->mu > 0.0) {
-    if (!contact_spring_ || !(contact_spring_->params().normal_stiffness > 0.0))
-      throw InputError("terms.friction", "(a table)",
-                       "used together with [terms.contact_spring]: the critical load is a normal "
-                       "contact force");
-    friction_.emplace(*friction, *contact_spring_, particles_, box_, strain0_,
-                      neighbours.slot_skin);
-    probe_over_slots_ = force_terms_act_in_contact_only();
-    on_new_slots();
+  laws_ = make_stateful_contact_laws(stateful_terms, contact_spring_, particles_, box_, strain0_,
+                                     neighbours.slot_skin);
+  for (const auto& law : laws_) {
+    if (!friction_) friction_ = dynamic_cast<FrictionContacts*>(law.get());
+    // When no force term reaches beyond contact, the pairs a frozen probe needs are those of a
+    // law that tracks every pair that can touch.
+    if (!probe_pairs_law_ && !law->contact_pairs().empty() && force_terms_act_in_contact_only())
+      probe_pairs_law_ = law.get();
+  }
+  on_new_layout();
+}
+
+void SuspensionDynamics::on_new_layout() {
+  if (probe_pairs_law_)
+    force_reach_squared(probe_pairs_law_->contact_pairs(), probe_pairs_reach_squared_);
+}
+
+std::size_t SuspensionDynamics::dimension() const {
+  std::size_t n = head_dimension();
+  for (const auto& law : laws_) n += law->dimension();
+  return n;
+}
+
+std::size_t SuspensionDynamics::root_count() const {
+  std::size_t n = 0;
+  for (const auto& law : laws_) n += law->root_count();
+  return n;
+}
+
+template <class Laws, class F>
+void SuspensionDynamics::for_each_law(Laws& laws, std::size_t head, F&& f) {
+  std::size_t state = head, root = 0;
+  for (auto& law : laws) {
+    f(*law, state, root);
+    state += law->dimension();
+    root += law->root_count();
   }
 }
 
-void SuspensionDynamics::on_new_slots() {
-  force_reach_squared(friction_->slots(), slot_force_reach_squared_);
-}
-
 bool SuspensionDynamics::needs_new_layout(std::span<const double> y) const {
-  // Half the skin: trial states within the next steps stay covered by the current slots.
-  return friction_ && friction_->layout_is_stale(positions(y), strain(y), 0.5);
+  // Half the skin: trial states within the next steps stay covered by the current layouts.
+  for (const auto& law : laws_)
+    if (law->layout_is_stale(positions(y), strain(y), 0.5)) return true;
+  return false;
 }
 
 std::vector<double> SuspensionDynamics::new_layout(std::span<const double> y) {
   const ScopedTimer timer(time_.relayout);
-  const std::vector<double> new_springs = friction_->relayout(positions(y), strain(y), springs(y));
-  on_new_slots();
-  std::vector<double> out(y.begin(), y.begin() + static_cast<std::ptrdiff_t>(spring_offset()));
-  out.insert(out.end(), new_springs.begin(), new_springs.end());
+  std::vector<double> out(y.begin(), y.begin() + static_cast<std::ptrdiff_t>(head_dimension()));
+  for_each_law(laws_, head_dimension(), [&](StatefulContactLaw& law, std::size_t at, std::size_t) {
+    const std::vector<double> slice =
+        law.relayout(positions(y), strain(y), y.subspan(at, law.dimension()));
+    out.insert(out.end(), slice.begin(), slice.end());
+  });
+  on_new_layout();
   last_relayout_state_ = out;
   return out;
 }
@@ -140,12 +168,10 @@ void SuspensionDynamics::component_scales(std::span<double> scale) const {
   for (std::size_t i = 0; i < particles_.size(); ++i)
     for (int k = 0; k < 3; ++k) scale[3 * i + k] = particles_.radius[i];
   scale[strain_index()] = 1.0;
-  // A spring is accurate relative to (a multiple of) its length at the Coulomb limit of the
-  // critical load.
-  if (friction_) {
-    const double spring_scale = friction_->spring_scale(spring_scale_);
-    for (std::size_t k = spring_offset(); k < dimension(); ++k) scale[k] = spring_scale;
-  }
+  for_each_law(laws_, head_dimension(),
+               [&](const StatefulContactLaw& law, std::size_t at, std::size_t) {
+                 law.component_scales(scale.subspan(at, law.dimension()));
+               });
 }
 
 double SuspensionDynamics::largest_step(std::span<const double>, std::span<const double>,
@@ -211,21 +237,22 @@ void SuspensionDynamics::evaluate(std::span<const double> y, bool want_stress) {
     // A frozen probe needs the contact forces alone, and every pair that can touch owns a slot:
     // its loop runs over the slots, fewer than the listed pairs. Both lists are sorted, so the
     // contacts are summed in the same order either way.
-    if (frozen && probe_over_slots_)
-      accumulate_pair_forces(pair_terms_, friction_->slots(), in, want_virial, contributions_, true,
-                             slot_force_reach_squared_);
+    if (frozen && probe_pairs_law_)
+      accumulate_pair_forces(pair_terms_, probe_pairs_law_->contact_pairs(), in, want_virial,
+                             contributions_, true, probe_pairs_reach_squared_);
     else
       accumulate_pair_forces(pair_terms_, neighbours_.pairs(), in, want_virial, contributions_,
                              frozen, frozen ? force_reach_squared() : neighbours_.reach_squared());
   }
   // A trial state beyond the slots' skin: CVODE retries with a smaller step.
-  if (friction_) {
-    if (friction_->layout_is_stale(r, gamma))
+  for_each_law(laws_, head_dimension(), [&](StatefulContactLaw& law, std::size_t at, std::size_t) {
+    // A trial state beyond the layout's skin: CVODE retries with a smaller step.
+    if (law.layout_is_stale(r, gamma, 1.0))
       throw RecoverableError("the spring-slot layout is out of date at strain " +
                              std::to_string(gamma) + " (a step moved particles past the skin)");
     const ScopedTimer timer(time_.friction);
-    friction_->add_forces(r, gamma, springs(y), contributions_);
-  }
+    law.add_forces(r, gamma, y.subspan(at, law.dimension()), contributions_);
+  });
   balance_.solve(contributions_, contact_virial_xz(), box_.volume(), evaluation_, time_);
 }
 
@@ -250,9 +277,11 @@ double SuspensionDynamics::contact_virial_xz() const {
     const Mat3& w = contributions_.virial[k];
     xz += 0.5 * (w(0, 2) + w(2, 0));
   }
-  if (!friction_) return xz;
-  const Mat3& w = friction_->virial();
-  return xz + 0.5 * (w(0, 2) + w(2, 0));
+  for (const auto& law : laws_) {
+    const Mat3& w = law->virial();
+    xz += 0.5 * (w(0, 2) + w(2, 0));
+  }
+  return xz;
 }
 
 namespace {
@@ -307,9 +336,13 @@ void SuspensionDynamics::write_rates(std::span<const double> y, std::span<double
     for (int k = 0; k < 3; ++k) ydot[3 * i + k] = u[k];
   }
   ydot[strain_index()] = shear_rate;
-  if (!friction_) return;
+  if (laws_.empty()) return;
   const ScopedTimer timer(time_.friction);
-  friction_->write_rates(springs(y), velocity, shear_rate, ydot.subspan(spring_offset()));
+  for_each_law(laws_, head_dimension(),
+               [&](const StatefulContactLaw& law, std::size_t at, std::size_t) {
+                 law.write_rates(y.subspan(at, law.dimension()), velocity, shear_rate,
+                                 ydot.subspan(at, law.dimension()));
+               });
   if (evaluation_ == Evaluation::main) {
     main_velocity_ = velocity;
     main_shear_rate_ = shear_rate;
@@ -319,29 +352,51 @@ void SuspensionDynamics::write_rates(std::span<const double> y, std::span<double
 void SuspensionDynamics::switched_rates(std::span<const double> y, double step,
                                         std::vector<std::pair<std::size_t, double>>& rates) {
   rates.clear();
-  if (!friction_ || main_velocity_.size() != 6 * static_cast<Eigen::Index>(particles_.size()))
-    return;
-  friction_->switched_rates(positions(y), strain(y), springs(y), step, main_velocity_,
-                            main_shear_rate_, balance_.translational_drag(), rates);
-  for (auto& [index, rate] : rates) index += spring_offset();
+  if (main_velocity_.size() != 6 * static_cast<Eigen::Index>(particles_.size())) return;
+  std::vector<std::pair<std::size_t, double>> law_rates;
+  for_each_law(laws_, head_dimension(),
+               [&](const StatefulContactLaw& law, std::size_t at, std::size_t) {
+                 law_rates.clear();
+                 law.switched_rates(positions(y), strain(y), y.subspan(at, law.dimension()), step,
+                                    main_velocity_, main_shear_rate_, balance_.translational_drag(),
+                                    law_rates);
+                 for (const auto& [index, rate] : law_rates) rates.emplace_back(at + index, rate);
+               });
 }
 
 void SuspensionDynamics::roots(double, std::span<const double> y, std::span<double> g) {
   const ScopedTimer timer(time_.events);
-  friction_->roots(positions(y), strain(y), springs(y), g);
+  for_each_law(laws_, head_dimension(),
+               [&](const StatefulContactLaw& law, std::size_t at, std::size_t root) {
+                 law.roots(positions(y), strain(y), y.subspan(at, law.dimension()),
+                           g.subspan(root, law.root_count()));
+               });
 }
 
 void SuspensionDynamics::root_directions(std::span<int> direction) const {
-  if (friction_) friction_->root_directions(direction);
+  for_each_law(laws_, head_dimension(),
+               [&](const StatefulContactLaw& law, std::size_t, std::size_t root) {
+                 law.root_directions(direction.subspan(root, law.root_count()));
+               });
 }
 
 void SuspensionDynamics::root_jumps(std::span<EventJump> jump) const {
-  if (friction_) friction_->root_jumps(jump);
+  for_each_law(laws_, head_dimension(),
+               [&](const StatefulContactLaw& law, std::size_t, std::size_t root) {
+                 law.root_jumps(jump.subspan(root, law.root_count()));
+               });
 }
 
 EventJump SuspensionDynamics::on_roots(double, std::span<double> y, std::span<const int> which) {
   const ScopedTimer timer(time_.events);
-  return friction_->on_roots(springs(y), which);
+  EventJump worst = EventJump::none;
+  for_each_law(
+      laws_, head_dimension(), [&](StatefulContactLaw& law, std::size_t at, std::size_t root) {
+        const EventJump jump = law.on_roots(std::span<const double>(y).subspan(at, law.dimension()),
+                                            which.subspan(root, law.root_count()));
+        if (static_cast<int>(jump) > static_cast<int>(worst)) worst = jump;
+      });
+  return worst;
 }
 
 Observation SuspensionDynamics::observe(double t, std::span<const double> y, bool want_contacts) {
@@ -368,10 +423,10 @@ Observation SuspensionDynamics::observe(double t, std::span<const double> y, boo
     }
     o.stress_parts.push_back({std::string(pair_terms_[k]->stress_part()), scale * part});
   }
-  if (friction_) {
-    const Mat3& w = friction_->virial();
-    o.stress_parts.push_back({"contact_tangential", scale * 0.5 * (w + w.transpose())});
-    friction_->count_frictional(positions(y), o.strain, o);
+  for (const auto& law : laws_) {
+    const Mat3& w = law->virial();
+    o.stress_parts.push_back({std::string(law->stress_part()), scale * 0.5 * (w + w.transpose())});
+    law->observe(positions(y), o.strain, o);
   }
   o.total_stress = Mat3::Zero();
   for (const auto& part : o.stress_parts) o.total_stress += part.stress;
@@ -393,7 +448,10 @@ std::vector<ContactRecord> SuspensionDynamics::contact_records(std::span<const d
     c.type = contact_type(particles_.species[p.i], particles_.species[p.j]);
     c.gap = gap;
     c.normal_force = contact_spring_ ? contact_spring_->normal_force(gap) : 0.0;
-    if (friction_) friction_->describe(p, d.normalized(), springs(y), c);
+    for_each_law(laws_, head_dimension(),
+                 [&](const StatefulContactLaw& law, std::size_t at, std::size_t) {
+                   law.describe(p, d.normalized(), y.subspan(at, law.dimension()), c);
+                 });
     out.push_back(c);
   }
   return out;
@@ -409,15 +467,18 @@ Configuration SuspensionDynamics::configuration(double t, std::span<const double
 
 DynamicsSnapshot SuspensionDynamics::snapshot(std::span<const double> y) const {
   DynamicsSnapshot out;
-  out.coordinates.assign(y.begin(), y.begin() + static_cast<std::ptrdiff_t>(spring_offset()));
-  if (friction_) friction_->snapshot(springs(y), out);
+  out.coordinates.assign(y.begin(), y.begin() + static_cast<std::ptrdiff_t>(head_dimension()));
+  for_each_law(laws_, head_dimension(),
+               [&](const StatefulContactLaw& law, std::size_t at, std::size_t) {
+                 law.snapshot(y.subspan(at, law.dimension()), out);
+               });
   out.time_split = time_;
   out.neighbour_builds = static_cast<long>(neighbour_builds());
   return out;
 }
 
 std::vector<double> SuspensionDynamics::restore(const DynamicsSnapshot& snapshot) {
-  const std::size_t head = spring_offset();
+  const std::size_t head = head_dimension();
   const std::size_t frictional = snapshot.frictional_pairs.size();
   if (snapshot.coordinates.size() != head || snapshot.frictional_states.size() != frictional ||
       snapshot.springs.size() != 3 * frictional)
@@ -438,10 +499,13 @@ std::vector<double> SuspensionDynamics::restore(const DynamicsSnapshot& snapshot
   balance_.forget_history();
   main_velocity_.resize(0);
   time_ = snapshot.time_split;
-  if (!friction_) return y;
-  const std::vector<double> restored = friction_->restore(r, strain(y), snapshot);
-  on_new_slots();
-  y.insert(y.end(), restored.begin(), restored.end());
+  std::vector<double> slices;
+  for (const auto& law : laws_) {
+    const std::vector<double> slice = law->restore(r, strain(y), snapshot);
+    slices.insert(slices.end(), slice.begin(), slice.end());
+  }
+  on_new_layout();
+  y.insert(y.end(), slices.begin(), slices.end());
   return y;
 }
 

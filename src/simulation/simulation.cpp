@@ -368,7 +368,6 @@ class Run {
  private:
   void start_system() {
     system_.inject_nan_from_strain(options_.inject_nan_from_strain);
-    system_.set_spring_scale(setup_.integrator.spring_scale);
     outputs_ =
         static_cast<long>(std::llround(std::floor(setup_.strain / setup_.output.interval + 1e-9)));
     progress_ = Progress{0.0, setup_.strain, 0.0, 0.0};

@@ -53,7 +53,7 @@ struct SwitchOn {
 SwitchOn switch_on_under_load(RestartPolicy restart) {
   const double f0 = 3.0;
   SuspensionDynamics system(pair_along_x(0.0), RateControl{0.0}, squeeze_terms(f0),
-                            NeighbourSettings{0.5}, {}, FrictionParams{});
+                            NeighbourSettings{0.5}, {}, {FrictionParams{}});
   EXPECT_TRUE(system.has_friction());
   IntegratorSettings settings = tight();
   settings.restart = restart;
@@ -114,7 +114,7 @@ SwitchOff switch_off_under_load(RestartPolicy restart) {
   FrictionParams friction;
   friction.bound = CoulombBound::normal_load;
   SuspensionDynamics system(pair_along_x(fn0 / kn), RateControl{0.0}, squeeze_terms(f0),
-                            NeighbourSettings{0.5}, {}, friction);
+                            NeighbourSettings{0.5}, {}, {friction});
   // Springs held to their Coulomb length (not the default 10 times it), like the positions: the
   // crossing time is checked to 10 rtol.
   system.set_spring_scale(1.0);
@@ -193,7 +193,7 @@ TEST(CriticalLoad, FrictionSwitchesOffWhenTheLoadFallsBelowFStarAndTheTangential
 // carry the spring relative to its anchor.
 TEST(CriticalLoad, ASpringSwitchedOffAndOnAgainStartsAtZeroFromWhereItsCoordinatesAre) {
   SuspensionDynamics system(pair_along_x(2.0 / kn), RateControl{0.0}, squeeze_terms(2.0),
-                            NeighbourSettings{0.5}, {}, FrictionParams{});
+                            NeighbourSettings{0.5}, {}, {FrictionParams{}});
   std::vector<double> y = system.initial_state();
   const std::size_t spring = system.dimension() - 3;
   const double kt = 0.5 * kn;
@@ -250,7 +250,7 @@ TEST(CriticalLoad, TheRatesASwitchGivesTheHistoryAreTheRightHandSidesAfterIt) {
   // slides their surfaces past each other at the contact.
   {
     SuspensionDynamics system(pair_along_x(0.5 / kn), RateControl{1.0}, squeeze_terms(0.5),
-                              NeighbourSettings{0.5}, {}, FrictionParams{});
+                              NeighbourSettings{0.5}, {}, {FrictionParams{}});
     const std::vector<double> y0 = system.initial_state();
     std::vector<double> y = y0;
     spring_rates(system, y);  // the main evaluation before the switch
@@ -274,7 +274,7 @@ TEST(CriticalLoad, TheRatesASwitchGivesTheHistoryAreTheRightHandSidesAfterIt) {
   // the spring's own relaxation: its outward rate is dropped.
   {
     SuspensionDynamics system(pair_along_x(2.0 / kn), RateControl{20.0}, squeeze_terms(2.0),
-                              NeighbourSettings{0.5}, {}, FrictionParams{});
+                              NeighbourSettings{0.5}, {}, {FrictionParams{}});
     std::vector<double> y = system.initial_state();
     y[system.dimension() - 1] = 1.01 * 2.0 / (0.5 * kn);
     const std::vector<double> sticking = spring_rates(system, y);
@@ -293,7 +293,7 @@ TEST(CriticalLoad, ALoadHoveringAtFStarDoesNotChatter) {
   // it may be seen to reach F* once, never to switch back and forth.
   {
     SuspensionDynamics system(pair_along_x(0.0), RateControl{0.0}, squeeze_terms(1.0),
-                              NeighbourSettings{0.5}, {}, FrictionParams{});
+                              NeighbourSettings{0.5}, {}, {FrictionParams{}});
     CvodeIntegrator integrator(system, tight(), 0.0, system.initial_state());
     integrator.advance_to(0.1);  // 200 relaxation times
     EXPECT_LE(system.events().friction_on, 1);
@@ -303,7 +303,7 @@ TEST(CriticalLoad, ALoadHoveringAtFStarDoesNotChatter) {
   // the hysteresis band (1e-6 F*) keeps it from switching off again.
   {
     SuspensionDynamics system(pair_along_x(0.0), RateControl{0.0}, squeeze_terms(1.0 + 1e-9),
-                              NeighbourSettings{0.5}, {}, FrictionParams{});
+                              NeighbourSettings{0.5}, {}, {FrictionParams{}});
     CvodeIntegrator integrator(system, tight(), 0.0, system.initial_state());
     integrator.advance_to(0.1);
     EXPECT_EQ(system.events().friction_on, 1);
@@ -334,7 +334,7 @@ DoubletRun shear_a_doublet(CoulombBound bound) {
   friction.mu = 0.1;
   friction.bound = bound;
   SuspensionDynamics system(c, RateControl{rate}, squeeze_terms(f0), NeighbourSettings{0.5}, {},
-                            friction);
+                            {friction});
   CvodeIntegrator integrator(system, tight(), 0.0, system.initial_state());
   const CriticalLoadFriction law(friction, kn);
   DoubletRun run;
@@ -424,7 +424,7 @@ TEST(CriticalLoad, MuZeroIsTheFrictionlessModelExactly) {
   FrictionParams none;
   none.mu = 0.0;
   SuspensionDynamics with(c, RateControl{1.0}, squeeze_terms(2.0), NeighbourSettings{0.5}, {},
-                          none);
+                          {none});
   SuspensionDynamics without(c, RateControl{1.0}, squeeze_terms(2.0), NeighbourSettings{0.5});
   EXPECT_FALSE(with.has_friction());
   EXPECT_EQ(with.dimension(), without.dimension());

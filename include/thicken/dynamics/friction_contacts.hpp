@@ -1,6 +1,7 @@
 #pragma once
-// Critical-load friction (M5, M6) as the stateful part of the ODE system: the friction state and
-// tangential spring of every pair that can come into contact before the next relayout.
+// Critical-load friction (M5, M6) as a stateful contact law (dynamics/stateful_contact_law): the
+// friction state and tangential spring of every pair that can come into contact before the next
+// relayout.
 //
 // Each such pair owns a spring slot, three coordinates in this part's slice of the state (the
 // slice after the centres and the strain). The slot layout changes only in relayout(), called
@@ -8,9 +9,7 @@
 // critical-load and Coulomb switches; on_roots() applies them.
 //
 // The normal force comes from the contact spring term (terms/contact_spring), the one source of
-// k_n. The dynamics gives this part the centres r, the strain and the springs' slice of y; it
-// adds the tangential forces to the pair forces before the force balance, and writes the spring
-// rates from the balance's velocities.
+// k_n.
 #include <span>
 #include <utility>
 #include <vector>
@@ -18,18 +17,15 @@
 #include <Eigen/Core>
 
 #include "thicken/core/vector.hpp"
-#include "thicken/dynamics/contributions.hpp"
-#include "thicken/dynamics/dynamics_snapshot.hpp"
-#include "thicken/dynamics/observation.hpp"
-#include "thicken/integrate/ode_system.hpp"
-#include "thicken/neighbours/neighbour_list.hpp"
+#include "thicken/dynamics/stateful_contact_law.hpp"
+#include "thicken/integrate/integrator_settings.hpp"
 #include "thicken/scene/configuration.hpp"
 #include "thicken/terms/clm_friction.hpp"
 #include "thicken/terms/contact_spring.hpp"
 
 namespace thicken {
 
-class FrictionContacts {
+class FrictionContacts final : public StatefulContactLaw {
  public:
   // The layout is built at the particles' positions and the strain; a contact at or above the
   // critical load there starts sticking with a relaxed spring (a configuration carries no
@@ -39,61 +35,57 @@ class FrictionContacts {
                    double slot_skin);
 
   const CriticalLoadFriction& law() const { return law_; }
-  // Springs in the state: three per slot. Root functions: two per slot.
-  std::size_t dimension() const { return 3 * slots_.size(); }
-  std::size_t root_count() const { return 2 * slots_.size(); }
-  // The pairs owning slots, sorted.
-  const std::vector<NeighbourPair>& slots() const { return slots_; }
   const FrictionEventCounts& events() const { return events_; }
+  // A spring's natural size in the error test, in units of its length at the Coulomb limit of
+  // the critical load (IntegratorSettings::spring_scale).
+  void set_spring_scale(double factor) { spring_scale_ = factor; }
 
-  // True when a pair has moved past the given fraction of the slots' skin since the layout.
-  bool layout_is_stale(std::span<const Vec3> r, double strain, double skin_fraction = 1.0) const {
+  // Springs in the state: three per slot. Root functions: two per slot.
+  std::size_t dimension() const override { return 3 * slots_.size(); }
+  std::size_t root_count() const override { return 2 * slots_.size(); }
+  std::string_view stress_part() const override { return "contact_tangential"; }
+  bool layout_is_stale(std::span<const Vec3> r, double strain,
+                       double skin_fraction) const override {
     return slot_list_.needs_rebuild(r, strain, skin_fraction);
   }
-  // A new layout at (r, strain): returns the springs in it, those of pairs in both layouts
-  // carried over from springs (the old layout's slice).
+  // Springs of pairs in both layouts are carried over; a new pair starts frictionless.
   std::vector<double> relayout(std::span<const Vec3> r, double strain,
-                               std::span<const double> springs);
+                               std::span<const double> springs) override;
+  // Every pair within contact reach plus the skin owns a slot.
+  std::span<const NeighbourPair> contact_pairs() const override { return slots_; }
 
-  // Adds the tangential spring forces and torques of the frictional slots to out (rate
-  // independent, so part of the contact forcing) and records their virial.
+  // The tangential spring forces and torques of the frictional slots.
   void add_forces(std::span<const Vec3> r, double strain, std::span<const double> springs,
-                  Contributions& out);
-  // The virial sum of the last add_forces (not / V).
-  const Mat3& virial() const { return virial_; }
-  // d xi / dt of every slot (zero while frictionless) at the geometry of the last add_forces,
-  // from the non-affine velocities (6 per particle) and the shear rate.
+                  Contributions& out) override;
+  const Mat3& virial() const override { return virial_; }
+  // d xi / dt of every slot (zero while frictionless).
   void write_rates(std::span<const double> springs, const Eigen::VectorXd& velocity,
-                   double shear_rate, std::span<double> rates) const;
-  // The new spring rates of the last on_roots' friction-on and stick-to-slide switches, as
-  // (index in the slice, rate), from the velocities of the last main evaluation. A new spring's
-  // rate is its mean over a step of the given length (backward Euler); translational_drag is
-  // each particle's Stokes drag coefficient.
+                   double shear_rate, std::span<double> rates) const override;
+  // The springs of the last on_roots' friction-on and stick-to-slide switches. A new spring's
+  // rate is its mean over a step of the given length (backward Euler).
   void switched_rates(std::span<const Vec3> r, double strain, std::span<const double> springs,
                       double step, const Eigen::VectorXd& velocity, double shear_rate,
                       std::span<const double> translational_drag,
-                      std::vector<std::pair<std::size_t, double>>& rates) const;
+                      std::vector<std::pair<std::size_t, double>>& rates) const override;
 
+  // Per slot: the critical-load switch, then the Coulomb switch.
   void roots(std::span<const Vec3> r, double strain, std::span<const double> springs,
-             std::span<double> g) const;
-  void root_directions(std::span<int> direction) const;
-  void root_jumps(std::span<EventJump> jump) const;
-  EventJump on_roots(std::span<const double> springs, std::span<const int> which);
+             std::span<double> g) const override;
+  void root_directions(std::span<int> direction) const override;
+  void root_jumps(std::span<EventJump> jump) const override;
+  EventJump on_roots(std::span<const double> springs, std::span<const int> which) override;
+  void component_scales(std::span<double> scale) const override;
 
-  // A spring's natural size in the error test: factor times its length at the Coulomb limit of
-  // the critical load.
-  double spring_scale(double factor) const;
-  // Counts the frictional and the sliding contacts at (r, strain) into o.
-  void count_frictional(std::span<const Vec3> r, double strain, Observation& o) const;
-  // The friction state and tangential force of contact c of pair p with unit normal n.
+  // The frictional and the sliding contacts by type.
+  void observe(std::span<const Vec3> r, double strain, Observation& o) const override;
+  // The friction state and tangential force.
   void describe(const NeighbourPair& p, const Vec3& n, std::span<const double> springs,
-                ContactRecord& c) const;
+                ContactRecord& c) const override;
 
-  // Checkpoints: the frictional contacts and their springs into out; restore() rebuilds the
-  // layout at (r, strain) and returns the springs of the snapshot in it.
-  void snapshot(std::span<const double> springs, DynamicsSnapshot& out) const;
+  // The frictional contacts and their springs, and the event counts.
+  void snapshot(std::span<const double> springs, DynamicsSnapshot& out) const override;
   std::vector<double> restore(std::span<const Vec3> r, double strain,
-                              const DynamicsSnapshot& snapshot);
+                              const DynamicsSnapshot& snapshot) override;
 
  private:
   struct SlotGeometry {
@@ -139,6 +131,7 @@ class FrictionContacts {
   static constexpr double kSwitchOnMobilityShare = 0.3;
   std::vector<SlotGeometry> geometry_;  // of the frictional slots at the last add_forces
   Mat3 virial_ = Mat3::Zero();
+  double spring_scale_ = IntegratorSettings::spring_scale;
 };
 
 }  // namespace thicken

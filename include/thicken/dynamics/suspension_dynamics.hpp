@@ -1,10 +1,11 @@
 #pragma once
 // The overdamped suspension as an ODE system (M3, M6, M8). State
-//   y = [unwrapped centres (3N) | strain | tangential springs (dynamics/friction_contacts)],
-//   dy/dt = [U from the force balance | gamma_dot | spring rates (M5, M6)].
-// With friction, the springs' slot layout changes only in new_layout(), called by the driver
-// between steps, which makes the integrator restart with the new state; the root functions are
-// the friction switches (M6).
+//   y = [unwrapped centres (3N) | strain | the stateful contact laws' slices],
+//   dy/dt = [U from the force balance | gamma_dot | their rates].
+// The stateful contact laws (dynamics/stateful_contact_law: the critical-load friction's springs,
+// dynamics/friction_contacts) are composed without the dynamics knowing which: their layouts
+// change only in new_layout(), called by the driver between steps, which makes the integrator
+// restart with the new state; the root functions are theirs, in order.
 //
 // One right-hand side: keep the neighbour list valid for y (rebuild if the skin is used up; the
 // list is a cache and the result does not depend on when it was built), evaluate the pair terms
@@ -25,6 +26,7 @@
 #include "thicken/dynamics/friction_contacts.hpp"
 #include "thicken/dynamics/observation.hpp"
 #include "thicken/dynamics/resistance_solver.hpp"
+#include "thicken/dynamics/stateful_contact_law.hpp"
 #include "thicken/integrate/integrator_settings.hpp"
 #include "thicken/integrate/ode_system.hpp"
 #include "thicken/neighbours/neighbour_list.hpp"
@@ -48,29 +50,30 @@ class SuspensionDynamics final : public OdeSystem {
   SuspensionDynamics(const Configuration& initial, const Scene& scene,
                      const NeighbourSettings& neighbours,
                      const ForceBalanceSettings& force_balance = {});
-  // The same with the terms given directly (tests use terms of their own); friction, if given,
-  // acts on the contacts of the terms' contact spring.
+  // The same with the terms given directly (tests use terms of their own); the stateful
+  // contact laws are made of stateful_terms (friction, acting on the contacts of the terms'
+  // contact spring), the other parameters there are ignored.
   SuspensionDynamics(const Configuration& initial, const Control& control,
                      std::vector<std::unique_ptr<InteractionTerm>> terms,
                      const NeighbourSettings& neighbours,
                      const ForceBalanceSettings& force_balance = {},
-                     std::optional<FrictionParams> friction = std::nullopt);
+                     const std::vector<TermParams>& stateful_terms = {});
 
-  std::size_t dimension() const override {
-    return spring_offset() + (friction_ ? friction_->dimension() : 0);
-  }
+  std::size_t dimension() const override;
   void rhs(double t, std::span<const double> y, std::span<double> ydot) override;
   // rhs with the force balance solved to force_balance.cg_probe_tolerance from the last main
   // solutions (which it leaves alone): CVODE's Jacobian probes.
   void jacobian_rhs(double t, std::span<const double> y, std::span<double> ydot) override;
   void component_scales(std::span<double> scale) const override;
-  // A spring's natural size in the error test, in units of mu F* / k_t (IntegratorSettings).
-  void set_spring_scale(double factor) { spring_scale_ = factor; }
+  // A friction spring's natural size in the error test (FrictionContacts::set_spring_scale).
+  void set_spring_scale(double factor) {
+    if (friction_) friction_->set_spring_scale(factor);
+  }
   // The fixed-step baseline's rule (LF-DEM's): dt = displacement / (the largest non-affine speed,
   // translational or a_i |Omega_i - Omega_inf|), and dt <= displacement / gamma_dot; lengths in a.
   double largest_step(std::span<const double> y, std::span<const double> ydot,
                       double displacement) const override;
-  std::size_t root_count() const override { return friction_ ? friction_->root_count() : 0; }
+  std::size_t root_count() const override;
   void roots(double t, std::span<const double> y, std::span<double> g) override;
   void root_directions(std::span<int> direction) const override;
   void root_jumps(std::span<EventJump> jump) const override;
@@ -84,10 +87,10 @@ class SuspensionDynamics final : public OdeSystem {
   const EventCounts& events() const { return friction_ ? friction_->events() : no_events_; }
   using TimeSplit = DynamicsTimeSplit;
   const TimeSplit& time_split() const { return time_; }
-  bool has_friction() const { return friction_.has_value(); }
-  // True when the spring-slot layout must be rebuilt before the next step (half its skin used).
+  bool has_friction() const { return friction_ != nullptr; }
+  // True when a law's layout must be rebuilt before the next step (half its skin used).
   bool needs_new_layout(std::span<const double> y) const override;
-  // The state in the new slot layout built at y; springs of pairs in both layouts carried over.
+  // The state in the laws' new layouts built at y, carried over from y.
   std::vector<double> new_layout(std::span<const double> y) override;
   // What the last new_layout returned: the state it was given, in the layout now in use.
   const std::vector<double>& last_relayout_state() const { return last_relayout_state_; }
@@ -137,12 +140,13 @@ class SuspensionDynamics final : public OdeSystem {
   // The xz part of the rate-independent virial sum (contact and spring terms, not / V).
   double contact_virial_xz() const;
   Mat3 stresslet_sum(std::size_t term, const Eigen::VectorXd& velocity, const Mat3& e) const;
-  std::size_t spring_offset() const { return 3 * particles_.size() + 1; }
-  std::span<const double> springs(std::span<const double> y) const {
-    return y.subspan(spring_offset());
-  }
-  // The frozen probes' reach of the spring slots, made again after each new layout.
-  void on_new_slots();
+  // The centres and the strain; the laws' slices follow.
+  std::size_t head_dimension() const { return 3 * particles_.size() + 1; }
+  // Calls f(law, its slice's offset in y, its first root function) for each law, in order.
+  template <class Laws, class F>
+  static void for_each_law(Laws& laws, std::size_t head, F&& f);
+  // The frozen probes' reach of their law's pairs, made again after each new layout.
+  void on_new_layout();
 
   Particles particles_;  // radius and species used; positions are in the ODE state
   LeesEdwardsBox box_;
@@ -157,12 +161,11 @@ class SuspensionDynamics final : public OdeSystem {
   double force_reach_squared(double ai, double aj) const;
   void force_reach_squared(std::span<const NeighbourPair> pairs, std::vector<double>& out) const;
   std::vector<double> force_reach_squared_;
-  // With friction, when no force term reaches beyond contact, every pair a frozen probe needs
-  // owns a spring slot: the probes' pair loop runs over the slots (their reach in
-  // slot_force_reach_squared_).
+  // When no force term reaches beyond contact and a law tracks every pair that can touch, the
+  // probes' pair loop runs over that law's pairs (their reach in probe_pairs_reach_squared_).
   bool force_terms_act_in_contact_only() const;
-  bool probe_over_slots_ = false;
-  std::vector<double> slot_force_reach_squared_;
+  const StatefulContactLaw* probe_pairs_law_ = nullptr;
+  std::vector<double> probe_pairs_reach_squared_;
   std::size_t force_reach_build_ = 0;  // the build it belongs to (builds count from 1)
   NeighbourList neighbours_;
   ForceBalance balance_;
@@ -170,8 +173,9 @@ class SuspensionDynamics final : public OdeSystem {
 
   // The contact spring among the terms (contact records' F_n), if any.
   const ContactSpring* contact_spring_ = nullptr;
-  // Friction (M5, M6): only with a friction term of mu > 0.
-  std::optional<FrictionContacts> friction_;
+  std::vector<std::unique_ptr<StatefulContactLaw>> laws_;
+  // The critical-load friction among them (M5, M6; a friction term of mu > 0), for its counts.
+  FrictionContacts* friction_ = nullptr;
   EventCounts no_events_;
   std::vector<double> last_relayout_state_;
   TimeSplit time_;
@@ -180,7 +184,6 @@ class SuspensionDynamics final : public OdeSystem {
   double main_shear_rate_ = 0.0;
   long neighbour_builds_before_ = 0;  // by the dynamics a restored snapshot came from
   double nan_from_strain_ = std::numeric_limits<double>::infinity();
-  double spring_scale_ = IntegratorSettings{}.spring_scale;
   // Scratch of one evaluation, reused: no allocation per right-hand side once sized.
   Contributions contributions_;
 };
