@@ -1,7 +1,9 @@
 #include "thicken/io/sweep_file.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <fstream>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <utility>
@@ -85,9 +87,11 @@ std::string value_text(const toml::node& v) {
 }
 
 // Every array under [vary], with its dotted key.
+// In a [[vary]] table (own_keys), "base" and "name" are the table's own keys, not lists.
 void collect(const toml::table& t, const std::string& prefix, std::vector<Variable>& out,
-             const std::filesystem::path& path) {
+             const std::filesystem::path& path, bool own_keys = false) {
   for (const auto& [k, node] : t) {
+    if (own_keys && prefix.empty() && (k.str() == "base" || k.str() == "name")) continue;
     const std::string key =
         prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
     // An empty part ("", "a..b", "a.") names no scene key (and "" left no part to set).
@@ -112,8 +116,59 @@ void collect(const toml::table& t, const std::string& prefix, std::vector<Variab
   }
 }
 
-void add_product(SweepPlan& plan, const std::vector<Variable>& vars, const toml::table& base_table,
-                 const std::filesystem::path& path, const std::filesystem::path& base_path);
+// One product of lists: a [vary] table or one of the [[vary]] tables, with its base scene and
+// the label its runs' names start with ("" for none).
+struct Group {
+  std::vector<Variable> vars;
+  std::filesystem::path base_path;
+  toml::table base_table;
+  std::string label;
+};
+
+// The base scene at path, read and checked, its relative particle file made absolute (run
+// scenes live in another directory).
+toml::table read_base(const std::filesystem::path& base_path) {
+  const std::string text = read_text(base_path, "base scene");
+  read_scene_file(base_path);  // the base itself must be valid (its errors name its own file)
+  toml::table table = parse_toml(text, base_path.string());
+  if (auto file = table["particles"]["file"].value<std::string>()) {
+    std::filesystem::path p(*file);
+    if (p.is_relative()) {
+      table["particles"].as_table()->insert_or_assign(
+          "file",
+          std::filesystem::absolute(base_path.parent_path() / p).lexically_normal().string());
+    }
+  }
+  return table;
+}
+
+// A [[vary]] table's own base scene and label (string keys "base" and "name"), taken out of the
+// table's lists.
+void take_group_keys(const toml::table& table, Group& group, const std::filesystem::path& path) {
+  const auto here = path.parent_path();
+  if (const toml::node* base = table.get("base")) {
+    const auto value = base->value<std::string>();
+    if (!value || value->empty())
+      throw InputError(
+          path.string() + ": vary.base", value_text(*base),
+          "the path of this table's base scene (a string, relative to the sweep file)");
+    group.base_path = here / *value;
+    group.base_table = read_base(group.base_path);
+  }
+  if (const toml::node* name = table.get("name")) {
+    const auto value = name->value<std::string>();
+    const bool usable =
+        value && !value->empty() && std::all_of(value->begin(), value->end(), [](char c) {
+          return std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '-' || c == '+';
+        });
+    if (!usable)
+      throw InputError(path.string() + ": vary.name", value_text(*name),
+                       "a label its runs' names start with: letters, digits, '.', '-' or '+'");
+    group.label = *value;
+  }
+}
+
+void add_product(SweepPlan& plan, const Group& group, const std::filesystem::path& path);
 
 }  // namespace
 
@@ -138,14 +193,15 @@ SweepPlan parse_sweep(std::string_view text, const std::filesystem::path& path) 
   SweepPlan plan;
   plan.sweep_file = path;
   const auto here = path.parent_path();
-  const auto base = root["base"].value<std::string>();
-  if (!base || base->empty())
-    throw InputError(path.string() + ": base",
-                     root.contains("base") ? value_text(*root.get("base")) : "(missing)",
-                     "the path of the base scene file (a string, relative to the sweep file)");
-  const std::filesystem::path base_path = here / *base;
-  const std::string base_text = read_text(base_path, "base scene");
-  read_scene_file(base_path);  // the base itself must be valid (its errors name its own file)
+  // The sweep's base scene: required unless every [[vary]] table has its own.
+  std::optional<std::filesystem::path> base_path;
+  if (root.contains("base")) {
+    const auto base = root["base"].value<std::string>();
+    if (!base || base->empty())
+      throw InputError(path.string() + ": base", value_text(*root.get("base")),
+                       "the path of the base scene file (a string, relative to the sweep file)");
+    base_path = here / *base;
+  }
   if (root.contains("directory")) {
     const auto d = root["directory"].value<std::string>();
     if (!d || d->empty())
@@ -163,44 +219,49 @@ SweepPlan parse_sweep(std::string_view text, const std::filesystem::path& path) 
     plan.jobs = static_cast<int>(*j);
   }
   // One product ([vary]) or the union of several ([[vary]] tables).
-  std::vector<std::vector<Variable>> groups;
+  std::vector<Group> groups;
   if (const auto* vary = root["vary"].as_table()) {
-    collect(*vary, "", groups.emplace_back(), path);
+    collect(*vary, "", groups.emplace_back().vars, path);
   } else if (const auto* list = root["vary"].as_array()) {
     for (const auto& node : *list) {
       const auto* table = node.as_table();
       if (!table)
         throw InputError(path.string() + ": vary", value_text(node),
                          "tables [[vary]], each with lists of values");
-      collect(*table, "", groups.emplace_back(), path);
+      Group& group = groups.emplace_back();
+      take_group_keys(*table, group, path);
+      collect(*table, "", group.vars, path, true);
     }
   }
   if (groups.empty() ||
-      std::any_of(groups.begin(), groups.end(), [](const auto& g) { return g.empty(); }))
+      std::any_of(groups.begin(), groups.end(), [](const auto& g) { return g.vars.empty(); }))
     throw InputError(path.string() + ": vary", "(missing or empty)",
                      "a table [vary] (or tables [[vary]]) with at least one list of values");
-
-  toml::table base_table = parse_toml(base_text, base_path.string());
-  // A relative particle file is made absolute: run scenes live in another directory.
-  if (auto file = base_table["particles"]["file"].value<std::string>()) {
-    std::filesystem::path p(*file);
-    if (p.is_relative()) {
-      base_table["particles"].as_table()->insert_or_assign(
-          "file",
-          std::filesystem::absolute(base_path.parent_path() / p).lexically_normal().string());
-    }
+  const bool every_group_has_a_base =
+      std::all_of(groups.begin(), groups.end(), [](const auto& g) { return !g.base_path.empty(); });
+  if (!base_path && !every_group_has_a_base)
+    throw InputError(path.string() + ": base", "(missing)",
+                     "the path of the base scene file (a string, relative to the sweep file), "
+                     "unless every [[vary]] table names its own base");
+  if (base_path) {
+    const toml::table base_table = read_base(*base_path);
+    for (Group& g : groups)
+      if (g.base_path.empty()) {
+        g.base_path = *base_path;
+        g.base_table = base_table;
+      }
   }
   // Counted before any run is made: a few short lists can ask for more runs than fit in memory.
   std::size_t count = 0;
-  for (const auto& vars : groups) {
+  for (const auto& g : groups) {
     std::size_t product = 1;
-    for (const auto& v : vars) product = std::min(product * v.array->size(), max_runs + 1);
+    for (const auto& v : g.vars) product = std::min(product * v.array->size(), max_runs + 1);
     count = std::min(count + product, max_runs + 1);
   }
   if (count > max_runs)
     throw InputError(path.string() + ": vary", "more than " + std::to_string(max_runs) + " runs",
                      "at most " + std::to_string(max_runs) + " runs in one sweep file");
-  for (const auto& vars : groups) add_product(plan, vars, base_table, path, base_path);
+  for (const auto& g : groups) add_product(plan, g, path);
   std::set<std::string> names;
   for (const auto& run : plan.runs)
     if (!names.insert(run.name).second)
@@ -212,12 +273,13 @@ SweepPlan parse_sweep(std::string_view text, const std::filesystem::path& path) 
 namespace {
 
 // The Cartesian product of one group's lists, the last variable fastest.
-void add_product(SweepPlan& plan, const std::vector<Variable>& vars, const toml::table& base_table,
-                 const std::filesystem::path& path, const std::filesystem::path& base_path) {
+void add_product(SweepPlan& plan, const Group& group, const std::filesystem::path& path) {
+  const std::vector<Variable>& vars = group.vars;
+  const std::filesystem::path& base_path = group.base_path;
   std::vector<std::size_t> index(vars.size(), 0);
   while (true) {
-    toml::table t = base_table;
-    std::string name;
+    toml::table t = group.base_table;
+    std::string name = group.label;
     for (std::size_t v = 0; v < vars.size(); ++v) {
       const toml::node& value = *vars[v].array->get(index[v]);
       if (!value.is_number())

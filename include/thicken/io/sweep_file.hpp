@@ -11,9 +11,12 @@
 //   "run.strain" = [1, 2]          # any scene key by its dotted name
 // Aliases: shear_stress, shear_rate (with the control mode), xi, phi (particles.volume_fraction),
 // seed (particles.seed). Several [[vary]] tables instead of one [vary] give the union of their
-// products (e.g. other stresses for another composition). Keys are taken in alphabetical order
-// (TOML tables are unordered), the last fastest; a run's name joins label and value of each, e.g.
-// "stress10_xi0.2". Every run's scene is validated before any run starts; at most 10000 runs.
+// products (e.g. other stresses for another composition). A [[vary]] table may name its own base
+// scene (base = "scene_xi1.toml", e.g. a composition's pre-sheared start; the sweep's base is then
+// optional) and a label its runs' names start with (name = "xi1"). Keys are taken in alphabetical
+// order (TOML tables are unordered), the last fastest; a run's name joins label and value of
+// each, e.g. "stress10_xi0.2" or "xi1_stress10". Every run's scene is validated before any run
+// starts; at most 10000 runs.
 #include <filesystem>
 #include <string>
 #include <string_view>

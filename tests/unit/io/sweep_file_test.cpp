@@ -74,5 +74,61 @@ TEST_F(SweepFile, MoreThanTenThousandRunsAreRefusedBeforeAnyIsMade) {
       << message;
 }
 
+// A composition started from its own configuration: each [[vary]] table may name its own base
+// scene and a label for its runs' names; the sweep's base is then needed only by tables without.
+TEST_F(SweepFile, AVaryTableMayNameItsOwnBaseAndLabel) {
+  std::string other(default_scene_text());
+  const auto at = other.find("count = 300");
+  ASSERT_NE(at, std::string::npos);
+  other.replace(at, 11, "count = 200");
+  std::ofstream(dir_ / "other.toml") << other;
+  const SweepPlan plan = parse_sweep(
+      "[[vary]]\nbase = \"scene.toml\"\nname = \"a\"\nshear_stress = [1, 2]\n"
+      "[[vary]]\nbase = \"other.toml\"\nname = \"b\"\nshear_stress = [1]\n",
+      dir_ / "sweep.toml");
+  ASSERT_EQ(plan.runs.size(), 3u);
+  EXPECT_EQ(plan.runs[0].name, "a_stress1");
+  EXPECT_EQ(plan.runs[1].name, "a_stress2");
+  EXPECT_EQ(plan.runs[2].name, "b_stress1");
+  EXPECT_NE(plan.runs[0].scene_text.find("count = 300"), std::string::npos);
+  EXPECT_NE(plan.runs[2].scene_text.find("count = 200"), std::string::npos);
+  // With the sweep's base, a table without its own uses it.
+  const SweepPlan mixed = parse_sweep(
+      "base = \"other.toml\"\n[[vary]]\nshear_stress = [1]\n"
+      "[[vary]]\nbase = \"scene.toml\"\nname = \"a\"\nshear_stress = [1]\n",
+      dir_ / "sweep.toml");
+  ASSERT_EQ(mixed.runs.size(), 2u);
+  EXPECT_NE(mixed.runs[0].scene_text.find("count = 200"), std::string::npos);
+  EXPECT_EQ(mixed.runs[1].name, "a_stress1");
+}
+
+TEST_F(SweepFile, AVaryTablesBaseAndLabelAreChecked) {
+  auto refused = [](const std::string& message, const std::string& part) {
+    return message.find(part) != std::string::npos;
+  };
+  auto parse = [this](const std::string& text) {
+    try {
+      parse_sweep(text, dir_ / "sweep.toml");
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("(accepted)");
+  };
+  EXPECT_TRUE(refused(parse("[[vary]]\nshear_stress = [1]\n"),
+                      "sweep.toml: base = (missing) is not allowed"));
+  EXPECT_TRUE(refused(parse("[[vary]]\nbase = \"scene.toml\"\nshear_stress = [1]\n"
+                            "[[vary]]\nseed = [2]\n"),
+                      "unless every [[vary]] table names its own base"));
+  EXPECT_TRUE(refused(parse("[[vary]]\nbase = 3\nshear_stress = [1]\n"),
+                      "sweep.toml: vary.base = 3 is not allowed"));
+  EXPECT_TRUE(refused(parse("[[vary]]\nbase = \"none.toml\"\nshear_stress = [1]\n"), "none.toml"));
+  EXPECT_TRUE(refused(error("[[vary]]\nname = \"a/b\"\nshear_stress = [1]\n"),
+                      "sweep.toml: vary.name = \"a/b\" is not allowed: a label"));
+  // Two tables whose runs share a name are refused, as before.
+  EXPECT_TRUE(refused(error("[[vary]]\nname = \"a\"\nshear_stress = [1]\n"
+                            "[[vary]]\nname = \"a\"\nshear_stress = [1]\n"),
+                      "a_stress1 is not allowed: each run once"));
+}
+
 }  // namespace
 }  // namespace thicken
