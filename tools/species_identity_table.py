@@ -2,6 +2,7 @@
 """The paper's identity: xi = 0 at sigma against xi = 1 at sigma / alpha^2 (docs/results.md).
 
     /usr/bin/python3 tools/species_identity_table.py [--out docs/data/species_identity_n2000.csv]
+        [--xi0 RUNS] [--xi1 RUNS]
 
 With the same F* for both sizes, a suspension of large spheres (radius a_L = a / alpha) at stress
 sigma sees the forces F* sees in one of small spheres at sigma / alpha^2: the two one-species
@@ -45,10 +46,12 @@ def mean_sem(summary, key):
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--out", default=str(ROOT / "docs" / "data" / "species_identity_n2000.csv"))
+    parser.add_argument("--xi0", default=str(XI0), help="the xi = 0 runs' directory")
+    parser.add_argument("--xi1", default=str(XI1), help="the xi = 1 runs' directory")
     args = parser.parse_args()
-    small = complete_runs(XI1)
+    small = complete_runs(Path(args.xi1))
     rows = []
-    for stress, large in sorted(complete_runs(XI0).items()):
+    for stress, large in sorted(complete_runs(Path(args.xi0)).items()):
         scaled = stress / ALPHA ** 2
         match = next((s for x, s in small.items() if math.isclose(x, scaled, rel_tol=1e-9)), None)
         if match is None:

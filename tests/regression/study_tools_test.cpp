@@ -1,5 +1,6 @@
 // The study scripts of tools/ on a real run: strain_blocks.py's block viscosity is the summary's
-// time average over the same strains, and plot_coulomb_bound.py draws a study's flow curves.
+// time average over the same strains, plot_coulomb_bound.py draws a study's flow curves, and
+// species_identity_table.py pairs xi = 0 at sigma with xi = 1 at sigma / alpha^2.
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -100,6 +101,40 @@ TEST(StudyTools, PlotCoulombBoundDrawsEachCompositionsTwoBounds) {
                            (d / "fig").string() + " > /dev/null";
   ASSERT_EQ(std::system(plot.c_str()), 0);
   EXPECT_TRUE(fs::exists(d / "fig" / "coulomb_bound_flow_curves.png"));
+}
+
+TEST(StudyTools, SpeciesIdentityTablePairsEachStressWithSixteenTimesIt) {
+  const fs::path d = fresh_dir("species_identity");
+  auto summary = [&](const fs::path& dir, const char* status, double eta, double eta_sem, double f,
+                     double f_sem) {
+    fs::create_directories(dir);
+    std::ofstream(dir / "summary.json") << nlohmann::json{
+        {"status", status},
+        {"eta_r", {{"mean", eta}, {"sem", eta_sem}}},
+        {"f", {{"mean", f}, {"sem", f_sem}}}}.dump();
+  };
+  summary(d / "xi0" / "stress0.625", "complete", 130, 3, 0.87, 0.01);
+  summary(d / "xi0" / "stress0.125", "stopped", 40, 1, 0.3, 0.01);    // not complete: left out
+  summary(d / "xi0" / "stress0.0625", "complete", 25, 1, 0.1, 0.01);  // no partner: left out
+  summary(d / "xi1" / "stress10", "complete", 134, 4, 0.86, 0.01);
+  summary(d / "xi1" / "stress2", "complete", 40, 1, 0.33, 0.01);
+  const std::string command = tool("species_identity_table.py") + "--xi0 " + (d / "xi0").string() +
+                              " --xi1 " + (d / "xi1").string() + " --out " +
+                              (d / "identity.csv").string() + " > /dev/null";
+  ASSERT_EQ(std::system(command.c_str()), 0);
+  const auto rows = read_csv(d / "identity.csv");
+  ASSERT_EQ(rows.size(), 2u);
+  const auto& header = rows[0];
+  auto cell = [&](const std::string& name) {
+    for (std::size_t k = 0; k < header.size(); ++k)
+      if (header[k] == name) return std::stod(rows[1][k]);
+    ADD_FAILURE() << "no column " << name;
+    return 0.0;
+  };
+  EXPECT_DOUBLE_EQ(cell("sigma_xi0"), 0.625);
+  EXPECT_DOUBLE_EQ(cell("sigma_scaled"), 10.0);
+  EXPECT_DOUBLE_EQ(cell("eta_r_xi1"), 134.0);
+  EXPECT_NEAR(cell("eta_r_difference_in_sem"), -4.0 / 5.0, 1e-12);  // (130 - 134) / hypot(3, 4)
 }
 
 }  // namespace
