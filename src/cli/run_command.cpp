@@ -18,6 +18,7 @@
 #include "thicken/io/directory_lock.hpp"
 #include "thicken/io/output_directory.hpp"
 #include "thicken/io/scene_file.hpp"
+#include "thicken/simulation/run_in_directory.hpp"
 #include "thicken/simulation/simulation.hpp"
 
 namespace thicken::cli {
@@ -94,28 +95,6 @@ void print_summary(const RunSummary& summary, const std::filesystem::path& out) 
   }
 }
 
-bool summary_says_complete(const std::filesystem::path& dir) {
-  std::ifstream in(dir / "summary.json");
-  const auto j = nlohmann::json::parse(in, nullptr, false);
-  return !j.is_discarded() && j.is_object() && j.value("status", "") == "complete";
-}
-
-// The checkpoint of a run directory, or nothing (with the reason) when it has none usable.
-std::optional<Checkpoint> usable_checkpoint(const std::filesystem::path& dir, std::string& why) {
-  const auto path = dir / "checkpoint.bin";
-  std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) {
-    why = "it has no checkpoint.bin";
-    return std::nullopt;
-  }
-  try {
-    return read_checkpoint_file(path);
-  } catch (const InputError& e) {
-    why = e.what();
-    return std::nullopt;
-  }
-}
-
 }  // namespace
 
 CLI::App* add_run_command(CLI::App& app, RunArguments& args) {
@@ -145,83 +124,33 @@ int run_command(const RunArguments& args) {
   options.inject_nan_from_strain = nan_fault_strain();
   options.stop_requested = [] { return stop_signal != 0; };
 
-  // Validate everything before touching the output directory.
-  std::optional<RunSetup> setup;
-  std::optional<Checkpoint> checkpoint;
-  std::filesystem::path out = args.out;
-  if (args.resume.empty() && out.empty())
-    throw InputError("--out", "\"\"", "a directory path (not empty)");
-  // One writer per run directory: the lock is taken before its checkpoint is read or anything
-  // in it is touched, and held until this process ends.
-  std::optional<DirectoryLock> lock;
+  RunRequest request;
   if (!args.resume.empty()) {
-    out = args.resume;
-    std::error_code ec;
-    if (!std::filesystem::is_directory(out, ec))
-      throw InputError("--resume", "\"" + out.string() + "\"",
-                       "a run directory (no such directory)");
-    lock.emplace(out, "--resume");
-    checkpoint = read_checkpoint_file(out / "checkpoint.bin");
-    setup = parse_scene(checkpoint->scene_text, checkpoint->scene_origin,
-                        checkpoint->scene_base_directory);
+    request.directory = args.resume;
+    request.directory_name = "--resume";
+    request.start = RunStart::resume;
   } else {
-    setup = args.scene.empty() ? parse_scene(default_scene_text(), "<default scene>")
-                               : read_scene_file(args.scene);
-    lock.emplace(out, "--out");
-    if (args.resume_or_start) {
-      std::string why;
-      checkpoint = usable_checkpoint(out, why);
-      if (checkpoint && checkpoint->scene_text != setup->source_text) {
-        why = "its checkpoint is of another scene";
-        checkpoint.reset();
-      }
-      if (checkpoint && checkpoint->complete && !summary_says_complete(out)) {
-        why = "its summary.json is missing or damaged";
-        checkpoint.reset();
-      }
-      if (!checkpoint && !lock->created_directory())
-        std::cerr << "thicken: starting " << out.string() << " afresh: " << why << '\n';
-    }
+    // The output directory is checked before the scene is read (its errors come first).
+    if (args.out.empty()) throw InputError("--out", "\"\"", "a directory path (not empty)");
+    request.setup = args.scene.empty() ? parse_scene(default_scene_text(), "<default scene>")
+                                       : read_scene_file(args.scene);
+    request.directory = args.out;
+    request.directory_name = "--out";
+    request.start = args.resume_or_start ? RunStart::resume_or_start
+                    : args.force         ? RunStart::overwrite
+                                         : RunStart::fresh;
   }
-  options.output_directory = out;
-  if (args.rewrite_summary && checkpoint && !checkpoint->complete)
-    throw InputError(
-        "--rewrite-summary", "\"" + out.string() + "\"",
-        "a complete run (this one stopped at strain " +
-            number_text(checkpoint->configuration.strain - checkpoint->run_start_strain) +
-            "; continue it with --resume alone)");
-  if (checkpoint && checkpoint->complete && !args.rewrite_summary) {
+  request.rewrite_summary = args.rewrite_summary;
+  const std::filesystem::path& out = request.directory;
+
+  install_stop_handlers();
+  const RunResult result = run_in_directory(request, options, std::cerr);
+  if (result.already_complete) {
     std::cerr << "thicken: the run in " << out.string()
               << " is complete; nothing to do (--rewrite-summary recomputes its summary)\n";
     return 0;
   }
-
-  install_stop_handlers();
-  RunSummary summary;
-  if (checkpoint && checkpoint->complete) {
-    // Nothing is left to integrate: the run only finishes again, with this version's analysis.
-    std::cerr << "thicken: rewriting the summary of " << out.string() << '\n';
-    summary = rewrite_summary(*setup, *checkpoint, options);
-  } else if (checkpoint) {
-    std::cerr << "thicken: resuming " << out.string() << " at strain "
-              << checkpoint->configuration.strain - checkpoint->run_start_strain << " of "
-              << setup->strain << '\n';
-    summary = resume_simulation(*setup, *checkpoint, options);
-  } else {
-    nlohmann::json initial_report;
-    std::optional<Configuration> made;
-    try {
-      prepare_output_directory(out, args.force || args.resume_or_start);
-      made = make_initial_configuration(*setup, &initial_report);
-    } catch (const InputError&) {
-      lock->release_and_remove_if_unused();  // refused before any output: leave nothing
-      throw;
-    }
-    const Configuration& initial = *made;
-    std::cerr << "thicken: " << initial.particles.size() << " particles, box edge "
-              << initial.box.edge() << ", shearing by " << setup->strain << '\n';
-    summary = run_simulation(*setup, initial, options, initial_report);
-  }
+  const RunSummary& summary = result.summary;
   if (summary.status == RunStatus::stopped) {
     // A stop writes no checkpoint (Run::loop): the resume goes on from the last periodic one.
     std::cerr << "\nthicken: stopped by signal " << stop_signal << " at strain "
@@ -238,7 +167,7 @@ int run_command(const RunArguments& args) {
     const JamReport& j = *summary.jammed;
     std::cerr << "thicken: shear-jammed at strain " << j.strain
               << ": in a time t = " << j.time_since_last_output << " the strain grew by only "
-              << j.strain_since_last_output << " (eta_r > " << setup->output.jammed_viscosity
+              << j.strain_since_last_output << " (eta_r > " << result.setup->output.jammed_viscosity
               << ", run.jammed_viscosity). Under stress control the suspension has stopped "
                  "flowing: it is past (frictional) jamming at this volume fraction and stress. "
                  "Results so far are in "
