@@ -14,6 +14,7 @@ option(THICKEN_BUILD_BENCH "Build the benchmarks in bench/" ON)
 option(THICKEN_WERROR "Treat warnings in the project's own code as errors" ON)
 option(THICKEN_SANITIZE "Build everything with AddressSanitizer and UBSan (scripts/sanitize.sh)" OFF)
 option(THICKEN_FUZZ "Build the libFuzzer targets in fuzz/ (clang only, scripts/fuzz.sh)" OFF)
+option(THICKEN_PYTHON "Build the Python module (pybind11; python/README.md)" ON)
 # The 6x6 kernels use this processor's widest vectors and FMA: 1.1-1.15x on the paper's scene
 # (docs/performance.md). OFF for a binary that runs on any x86-64.
 option(THICKEN_NATIVE "Compile for the building machine's processor (-march=native)" ON)
@@ -82,7 +83,29 @@ endif()
 if(THICKEN_BUILD_TESTS)
   enable_testing()  # before examples/, whose drivers the suite runs too
 endif()
+# The Python module is left out of instrumented builds (the interpreter would need the
+# sanitizers' runtime preloaded), and where Debian's pybind11-dev is not installed.
+if(THICKEN_PYTHON AND (THICKEN_SANITIZE OR THICKEN_FUZZ))
+  set(THICKEN_PYTHON OFF)
+endif()
+if(THICKEN_PYTHON)
+  # Debian's interpreter, whose numpy and pytest come from Debian's packages (another python3 may
+  # come first on PATH).
+  if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3)
+  endif()
+  find_package(Python3 COMPONENTS Interpreter Development.Module)
+  find_package(pybind11 CONFIG)
+  if(NOT pybind11_FOUND OR NOT Python3_FOUND)
+    message(WARNING "THICKEN_PYTHON: pybind11 or the Python headers not found (Debian: pybind11-dev "
+                    "python3-dev); the Python module is not built")
+    set(THICKEN_PYTHON OFF)
+  endif()
+endif()
 add_subdirectory(src)
+if(THICKEN_PYTHON)
+  add_subdirectory(python)
+endif()
 add_subdirectory(examples)
 if(THICKEN_BUILD_TESTS)
   add_subdirectory(tests)

@@ -9,9 +9,11 @@ packages=(
   libtomlplusplus-dev nlohmann-json3-dev libcli11-dev
   libgtest-dev libbenchmark-dev
   clang libclang-rt-14-dev
+  pybind11-dev python3-dev python3-numpy python3-pytest
 )
 # clang and its runtime (libFuzzer, clang's sanitizers) build the fuzz targets of scripts/fuzz.sh;
-# g++ brings the sanitizer runtimes of scripts/sanitize.sh itself.
+# g++ brings the sanitizer runtimes of scripts/sanitize.sh itself. pybind11 builds the Python
+# module (python/), numpy is its arrays and pytest its tests.
 # Plotting scripts in tools/ use Debian's matplotlib and scipy (run with /usr/bin/python3); the
 # test suite runs them. THICKEN_WITHOUT_PLOTS=1 leaves them out (their test is then skipped).
 if [[ "${THICKEN_WITHOUT_PLOTS:-0}" != 1 ]]; then packages+=(python3-matplotlib python3-scipy); fi

@@ -23,6 +23,21 @@ target_link_libraries(thicken
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
   PRIVATE $<BUILD_INTERFACE:thicken_warnings> SUNDIALS::cvode nanoflann::nanoflann thicken_toml)
 
+# The same library as position-independent code, for the Python module (a shared object): a
+# second build of the sources, so that the command line keeps its non-PIC code.
+if(THICKEN_PYTHON)
+  add_library(thicken_pic STATIC ${THICKEN_SOURCES} ${CMAKE_CURRENT_BINARY_DIR}/generated/default_scene.cpp
+                                 ${CMAKE_CURRENT_BINARY_DIR}/generated/version.cpp)
+  set_target_properties(thicken_pic PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  # The library's own calls are not interposed (it is linked into one module): the compiler
+  # inlines as in the non-PIC build, so that both give the same numbers.
+  target_compile_options(thicken_pic PRIVATE -fno-semantic-interposition)
+  target_include_directories(thicken_pic PUBLIC ${PROJECT_SOURCE_DIR}/include)
+  target_link_libraries(thicken_pic
+    PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
+    PRIVATE thicken_warnings SUNDIALS::cvode nanoflann::nanoflann thicken_toml)
+endif()
+
 file(GLOB THICKEN_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 add_executable(thicken_cli ${THICKEN_CLI_SOURCES})
 set_target_properties(thicken_cli PROPERTIES OUTPUT_NAME thicken RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -1,0 +1,118 @@
+"""The Python module against the CLI on the same scenes (run by ctest: python.pytest)."""
+import json
+import os
+import signal
+import subprocess
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import thicken
+
+SOURCE = Path(os.environ.get("THICKEN_SOURCE_DIR", Path(__file__).resolve().parents[2]))
+CLI = os.environ.get("THICKEN_CLI", str(SOURCE / "build" / "thicken"))
+
+# A small frictional scene of a few seconds: 80 spheres, drag and contacts, stress control.
+SMALL = {
+    "particles": {"count": 80, "volume_fraction": 0.5, "size_ratio": 0.5, "small_fraction": 0.5,
+                  "seed": 3},
+    "control": {"mode": "stress", "shear_stress": 5.0},
+    "terms": {"stokes_drag": {}, "contact_spring": {"normal_stiffness": 1000}, "friction": {}},
+    "run": {"strain": 0.2, "output_interval": 0.01, "average_from": 0.0},
+}
+
+
+def cli(*args):
+    return subprocess.run([CLI, *args], capture_output=True, text=True)
+
+
+def test_a_scene_from_a_dict_a_string_and_a_file_is_the_same_scene(tmp_path):
+    from_dict = thicken.Scene.from_dict(SMALL)
+    path = tmp_path / "scene.toml"
+    path.write_text(from_dict.text)
+    from_file = thicken.Scene.from_file(path)
+    from_string = thicken.Scene.from_string(from_dict.text)
+    assert from_dict.settings == from_file.settings == from_string.settings
+    assert from_dict.settings["particles"]["count"] == 80
+    assert from_dict.settings["terms"]["friction"]["mu"] == 1.0  # the default filled in
+
+
+def test_bad_input_raises_the_clis_message(tmp_path):
+    bad = json.loads(json.dumps(SMALL))
+    bad["particles"]["volume_fraction"] = 1.2
+    scene = tmp_path / "bad.toml"
+    scene.write_text(thicken.Scene.from_dict(SMALL).text.replace("0.5\n", "1.2\n", 1))
+    with pytest.raises(thicken.InputError) as python:
+        thicken.Scene.from_file(scene)
+    assert isinstance(python.value, ValueError)
+    result = cli("run", str(scene), "--out", str(tmp_path / "out"), "-q")
+    assert result.returncode == 2
+    assert result.stderr.strip() == "thicken: error: " + str(python.value)
+    assert "particles.volume_fraction = 1.2 is not allowed" in str(python.value)
+    with pytest.raises(thicken.InputError, match="particles.volume_fraction = 1.2"):
+        thicken.Scene.from_dict(bad)
+
+
+def test_a_run_gives_the_clis_results_and_reports_progress(tmp_path):
+    scene = thicken.Scene.from_dict(SMALL)
+    calls = []
+    run = thicken.run(scene, tmp_path / "py", progress=lambda *p: calls.append(p))
+    assert run.status == "complete"
+    assert calls and calls[-1][0] == pytest.approx(0.2) and calls[-1][1] == pytest.approx(0.2)
+    (tmp_path / "scene.toml").write_text(scene.text)
+    assert cli("run", str(tmp_path / "scene.toml"), "--out", str(tmp_path / "cli"),
+               "-q").returncode == 0
+    other = thicken.read_run(tmp_path / "cli")
+    # The same library code: the same numbers, to the last digit.
+    assert run.summary["eta_r"] == other.summary["eta_r"]
+    assert np.array_equal(run.timeseries["eta_r"], other.timeseries["eta_r"])
+    assert run.timeseries["strain"][-1] == pytest.approx(0.2)
+    # The window mean is the summary's (every sample of the window, equally spaced in strain).
+    assert run.summary["eta_r"]["mean"] > 1.0
+
+
+def test_results_are_never_overwritten_unless_asked(tmp_path):
+    scene = thicken.Scene.from_dict(SMALL)
+    thicken.run(scene, tmp_path / "out")
+    with pytest.raises(thicken.InputError, match="directory"):
+        thicken.run(scene, tmp_path / "out")
+    again = thicken.run(scene, tmp_path / "out", start="resume_or_start")
+    assert again.status == "complete"  # complete already: nothing to do
+
+
+def test_ctrl_c_stops_a_run_cleanly_and_it_resumes(tmp_path):
+    scene = dict(SMALL, run=dict(SMALL["run"], strain=2.0, checkpoint_interval=0.1))
+
+    def interrupt(done, total, seconds):
+        if done > 0.3:
+            os.kill(os.getpid(), signal.SIGINT)
+
+    with pytest.raises(KeyboardInterrupt):
+        thicken.run(thicken.Scene.from_dict(scene), tmp_path / "out", progress=interrupt)
+    stopped = thicken.read_run(tmp_path / "out")
+    assert stopped.status == "stopped"
+    assert 0.3 < stopped.summary["final_strain"] < 2.0
+    resumed = thicken.run(None, tmp_path / "out", start="resume")
+    assert resumed.status == "complete"
+
+
+def test_a_sweep_directory_reads_as_its_flow_curve_and_runs(tmp_path):
+    (tmp_path / "scene.toml").write_text(thicken.Scene.from_dict(SMALL).text)
+    (tmp_path / "sweep.toml").write_text(
+        'base = "scene.toml"\njobs = 2\n[vary]\nshear_stress = [2, 5]\n')
+    assert cli("sweep", str(tmp_path / "sweep.toml")).returncode == 0
+    table, runs = thicken.read_sweep(tmp_path / "sweep")
+    assert sorted(runs) == ["stress2", "stress5"]
+    assert sorted(table["control_value"]) == [2.0, 5.0]
+    assert all(r.status == "complete" for r in runs.values())
+
+
+def test_with_values_sets_keys_by_dotted_name_and_validates():
+    scene = thicken.Scene.from_dict(SMALL).with_values({"control.shear_stress": 7.5,
+                                                        "terms.friction.mu": 0.5})
+    assert scene.settings["control"]["shear_stress"] == 7.5
+    assert scene.settings["terms"]["friction"]["mu"] == 0.5
+    assert scene.settings["particles"]["count"] == 80
+    with pytest.raises(thicken.InputError, match="terms.friction.mu = -1"):
+        scene.with_values({"terms.friction.mu": -1.0})
