@@ -11,16 +11,22 @@ Writes PNG and SVG files into SWEEP_DIR/figures (or --out):
   jamming_fraction   phi_J^WC(sigma) from f (Eq. 2)                                 [Fig. 4b]
   wc_predictions     data against WC and extended-WC predictions per xi             [Figs. 4d, 6, 7c]
   kappa_delta        kappa_ij, f_ij^inf and Delta_ij against xi                     [Figs. 8, 9]
-Needs Debian's python3-matplotlib (scripts/setup.sh with THICKEN_WITH_PLOTS=1).
+Needs Debian's python3-matplotlib and the build's Python package (build/python, python/README.md).
 """
 import argparse
-import csv
 import json
 import math
 import os
 import sys
 
 import matplotlib
+
+try:
+    import thicken
+except ImportError:  # the package as the build assembles it (python/README.md)
+    sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "build",
+                                    "python"))
+    import thicken
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
@@ -30,22 +36,20 @@ TYPE_COLOURS = {"11": "tab:red", "12": "tab:green", "22": "tab:blue"}
 
 
 def read_csv(path):
-    with open(path, newline="") as f:
-        rows = list(csv.DictReader(f))
-
-    def number(x):
-        try:
-            return float(x)
-        except (TypeError, ValueError):
-            return math.nan
-
-    return [{k: number(v) if k != "run" and k != "control" else v for k, v in r.items()} for r in rows]
+    """The table's rows as dicts, read by the thicken package's reader."""
+    columns = thicken.read_table(path)
+    names = list(columns)
+    count = len(columns[names[0]]) if names else 0
+    return [{k: (float(columns[k][n]) if columns[k].dtype.kind == "f" else columns[k][n])
+             for k in names} for n in range(count)]
 
 
 def by_xi(rows):
+    # A run started from a file reports the composition it holds (0.1995 for a nominal 0.2 at
+    # N = 2000): compositions are grouped to two decimals.
     groups = {}
     for r in rows:
-        groups.setdefault(r["xi"], []).append(r)
+        groups.setdefault(round(r["xi"], 2), []).append(r)
     for g in groups.values():
         g.sort(key=lambda r: r["sigma"])
     return dict(sorted(groups.items()))

@@ -102,10 +102,14 @@ def test_a_sweep_directory_reads_as_its_flow_curve_and_runs(tmp_path):
     (tmp_path / "sweep.toml").write_text(
         'base = "scene.toml"\njobs = 2\n[vary]\nshear_stress = [2, 5]\n')
     assert cli("sweep", str(tmp_path / "sweep.toml")).returncode == 0
-    table, runs = thicken.read_sweep(tmp_path / "sweep")
-    assert sorted(runs) == ["stress2", "stress5"]
-    assert sorted(table["control_value"]) == [2.0, 5.0]
-    assert all(r.status == "complete" for r in runs.values())
+    sweep = thicken.read_sweep(tmp_path / "sweep")
+    assert sorted(sweep.runs) == ["stress2", "stress5"]
+    assert sorted(sweep.flow_curve["control_value"]) == [2.0, 5.0]
+    assert all(r.status == "complete" for r in sweep.runs.values())
+    five = list(sweep.flow_curve["run"]).index("stress5")
+    assert sweep.flow_curve["eta_r"][five] == sweep.runs["stress5"].summary["eta_r"]["mean"]
+    with pytest.raises(thicken.InputError, match="a sweep directory"):
+        thicken.read_sweep(tmp_path)
 
 
 def test_with_values_sets_keys_by_dotted_name_and_validates():

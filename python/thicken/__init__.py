@@ -22,7 +22,7 @@ import numpy as np
 from ._thicken import Error, InputError, RunFailure, __version__
 from . import _thicken
 
-__all__ = ["Scene", "Run", "run", "read_run", "read_sweep", "Error", "InputError", "RunFailure",
+__all__ = ["Scene", "Run", "Sweep", "run", "read_run", "read_sweep", "read_table", "Error", "InputError", "RunFailure",
            "__version__"]
 
 
@@ -169,16 +169,37 @@ def read_run(directory):
     return Run(directory)
 
 
+def read_table(path):
+    """A CSV table the tools write (flowcurve.csv, predictions.csv) as numpy arrays by column:
+    numbers as floats (empty cells NaN), other columns as strings."""
+    if not Path(path).is_file():
+        raise InputError(f"path = \"{path}\" is not allowed: a CSV table (no such file)")
+    return _read_columns(path)
+
+
+class Sweep:
+    """A sweep directory: flow_curve (flowcurve.csv by column, as `thicken sweep --collect`
+    writes it), runs ({name: Run} of the runs with a summary), and to_pandas() of the flow curve
+    where python3-pandas is installed."""
+
+    def __init__(self, directory):
+        self.directory = Path(directory)
+        table = self.directory / "flowcurve.csv"
+        if not table.is_file():
+            raise InputError(f"directory = \"{directory}\" is not allowed: a sweep directory "
+                             "with a flowcurve.csv (thicken sweep SWEEP.toml --collect writes it)")
+        self.flow_curve = _read_columns(table)
+        self.runs = {d.name: Run(d) for d in sorted((self.directory / "runs").glob("*"))
+                     if (d / "summary.json").is_file()}
+
+    def to_pandas(self):
+        import pandas
+        return pandas.read_csv(self.directory / "flowcurve.csv")
+
+    def __repr__(self):
+        return f"Sweep({str(self.directory)!r}, {len(self.runs)} runs)"
+
+
 def read_sweep(directory):
-    """A sweep directory's flowcurve.csv as numpy arrays by column (`thicken sweep --collect`
-    writes it), and its runs: (columns, {name: Run})."""
-    directory = Path(directory)
-    table = directory / "flowcurve.csv"
-    if not table.is_file():
-        raise InputError(f"directory = \"{directory}\" is not allowed: a sweep directory with a "
-                         "flowcurve.csv (thicken sweep SWEEP.toml --collect writes it)")
-    runs = {}
-    for d in sorted((directory / "runs").glob("*")):
-        if (d / "summary.json").is_file():
-            runs[d.name] = Run(d)
-    return _read_columns(table), runs
+    """The Sweep in a directory made by `thicken sweep`."""
+    return Sweep(directory)
