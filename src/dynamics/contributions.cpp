@@ -5,10 +5,13 @@
 
 namespace thicken {
 
-void Contributions::reset(std::size_t particles, std::size_t pair_terms) {
+void Contributions::reset(std::size_t particles, std::size_t pair_terms,
+                          bool split_virial_by_type) {
   force.assign(particles, Vec3::Zero());
   torque.assign(particles, Vec3::Zero());
   virial.assign(pair_terms, Mat3::Zero());
+  virial_by_type.assign(split_virial_by_type ? pair_terms : 0,
+                        {Mat3::Zero(), Mat3::Zero(), Mat3::Zero()});
   hydrodynamics.clear();
   hydrodynamics_term.clear();
   contacts = 0;
@@ -61,7 +64,12 @@ void accumulate_pair_forces(std::span<const InteractionTerm* const> pair_terms,
       out.torque[p.i] += f.torque_on_i;
       out.torque[p.j] += f.torque_on_j;
       // M7: r_ij (x) F_ij with r_ij = r_j - r_i and F_ij the force on i from j.
-      if (want_virial) out.virial[k].noalias() += g.separation * f.force_on_i.transpose();
+      if (want_virial) {
+        out.virial[k].noalias() += g.separation * f.force_on_i.transpose();
+        if (!out.virial_by_type.empty())
+          out.virial_by_type[k][contact_type(g.species_i, g.species_j)].noalias() +=
+              g.separation * f.force_on_i.transpose();
+      }
     }
   }
 }

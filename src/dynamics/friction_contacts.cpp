@@ -4,6 +4,7 @@
 #include <string>
 
 #include "thicken/core/error.hpp"
+#include "thicken/core/units.hpp"
 
 namespace thicken {
 
@@ -249,15 +250,49 @@ void FrictionContacts::component_scales(std::span<double> scale) const {
   std::fill(scale.begin(), scale.end(), length);
 }
 
-void FrictionContacts::observe(std::span<const Vec3> r, double strain, Observation& o) const {
+void FrictionContacts::observe(std::span<const Vec3> r, double strain,
+                               std::span<const double> springs, Observation& o) const {
   o.has_friction = true;
+  const double scale = 1.0 / (box_.volume() * units::sigma0);
+  TypedStressPart tangential{std::string(stress_part())};
+  // The contact spring's stress part, whose frictional share this adds (M7: r_ij (x) F_ij).
+  TypedStressPart* normal = nullptr;
+  for (auto& part : o.typed_stress_parts)
+    if (part.name == contact_.stress_part()) normal = &part;
+  auto symmetric = [scale](const Mat3& w) -> Mat3 { return scale * 0.5 * (w + w.transpose()); };
   for (std::size_t k = 0; k < slots_.size(); ++k) {
     if (state_[k] == FrictionState::frictionless) continue;
     const NeighbourPair& p = slots_[k];
-    if (!(geometry(r, strain, k).normal_force > 0.0)) continue;  // only contacts count (M9)
-    ++o.frictional_by_type[contact_type(species_[p.i], species_[p.j])];
+    const SlotGeometry g = geometry(r, strain, k);
+    if (!(g.normal_force > 0.0)) continue;  // only contacts count (M9)
+    const int type = contact_type(species_[p.i], species_[p.j]);
+    ++o.frictional_by_type[type];
     if (state_[k] == FrictionState::sliding) ++o.sliding;
+    o.frictional_pairs.push_back(p);
+    Vec3 xi = spring(springs, k);
+    xi -= xi.dot(g.normal) * g.normal;
+    tangential.by_type[type] +=
+        symmetric(g.separation * law_.tangential_force(xi, g.normal_force).transpose());
+    if (normal) {
+      PairGeometry pair;
+      pair.i = p.i;
+      pair.j = p.j;
+      pair.separation = g.separation;
+      pair.distance = g.distance;
+      pair.normal = g.normal;
+      pair.radius_i = radius_[p.i];
+      pair.radius_j = radius_[p.j];
+      pair.gap = g.distance - (radius_[p.i] + radius_[p.j]);
+      pair.species_i = species_[p.i];
+      pair.species_j = species_[p.j];
+      PairForce f;
+      contact_.add_pair_force(pair, f);
+      normal->frictional[type] += symmetric(g.separation * f.force_on_i.transpose());
+    }
   }
+  tangential.frictional = tangential.by_type;  // a tangential force is a frictional contact's
+  tangential.wholly_frictional = true;
+  o.typed_stress_parts.push_back(std::move(tangential));
 }
 
 void FrictionContacts::describe(const NeighbourPair& p, const Vec3& n,

@@ -230,7 +230,7 @@ void SuspensionDynamics::evaluate(std::span<const double> y, bool want_stress) {
   }
   {
     const ScopedTimer timer(time_.pair_terms);
-    contributions_.reset(particles_.size(), pair_terms_.size());
+    contributions_.reset(particles_.size(), pair_terms_.size(), want_stress);
     const PairInputs in{r, particles_.radius, particles_.species, &box_, gamma};
     const bool want_virial = want_stress || is_stress_controlled();
     const bool frozen = evaluation_ == Evaluation::frozen_probe;
@@ -415,23 +415,75 @@ Observation SuspensionDynamics::observe(double t, std::span<const double> y, boo
   const double scale = 1.0 / (box_.volume() * units::sigma0);
   for (std::size_t k = 0; k < pair_terms_.size(); ++k) {
     Mat3 part;
+    TypedStressPart& typed = o.typed_stress_parts.emplace_back();
+    typed.name = pair_terms_[k]->stress_part();
     if (pair_terms_[k]->has_pair_resistance()) {
       part = stresslet_sum(k, balance_.velocity(), e);  // -R_SU (U - U_inf) + R_SE : E (M7)
+      typed.by_type = stresslets_by_type(k, balance_.velocity(), e, nullptr);
     } else {
       const Mat3& w = contributions_.virial[k];
       part = 0.5 * (w + w.transpose());
+      for (std::size_t type = 0; type < 3; ++type) {
+        const Mat3& wt = contributions_.virial_by_type[k][type];
+        typed.by_type[type] = 0.5 * (wt + wt.transpose());
+      }
     }
-    o.stress_parts.push_back({std::string(pair_terms_[k]->stress_part()), scale * part});
+    for (Mat3& m : typed.by_type) m *= scale;
+    o.stress_parts.push_back({typed.name, scale * part});
   }
-  for (const auto& law : laws_) {
-    const Mat3& w = law->virial();
-    o.stress_parts.push_back({std::string(law->stress_part()), scale * 0.5 * (w + w.transpose())});
-    law->observe(positions(y), o.strain, o);
-  }
+  for_each_law(laws_, head_dimension(),
+               [&](const StatefulContactLaw& law, std::size_t at, std::size_t) {
+                 const Mat3& w = law.virial();
+                 o.stress_parts.push_back(
+                     {std::string(law.stress_part()), scale * 0.5 * (w + w.transpose())});
+                 law.observe(positions(y), o.strain, y.subspan(at, law.dimension()), o);
+               });
+  // The lubrication of the pairs that are frictional contacts, now that the laws named them.
+  std::sort(o.frictional_pairs.begin(), o.frictional_pairs.end());
+  if (has_friction())
+    for (std::size_t k = 0; k < pair_terms_.size(); ++k)
+      if (pair_terms_[k]->has_pair_resistance()) {
+        o.typed_stress_parts[k].frictional =
+            stresslets_by_type(k, balance_.velocity(), e, &o.frictional_pairs);
+        for (Mat3& m : o.typed_stress_parts[k].frictional) m *= scale;
+      }
+  o.fabric_xz = contact_fabric_xz(y);
   o.total_stress = Mat3::Zero();
   for (const auto& part : o.stress_parts) o.total_stress += part.stress;
   if (want_contacts) o.contact_records = contact_records(y);
   return o;
+}
+
+std::array<Mat3, 3> SuspensionDynamics::stresslets_by_type(
+    std::size_t term, const Eigen::VectorXd& velocity, const Mat3& e,
+    const std::vector<NeighbourPair>* only) const {
+  std::array<Mat3, 3> s{Mat3::Zero(), Mat3::Zero(), Mat3::Zero()};
+  const auto& hydro = contributions_.hydrodynamics;
+  for (std::size_t p = 0; p < hydro.size(); ++p) {
+    if (contributions_.hydrodynamics_term[p] != term) continue;
+    const auto& h = hydro[p];
+    if (only && !std::binary_search(only->begin(), only->end(), NeighbourPair{h.i, h.j})) continue;
+    s[contact_type(particles_.species[h.i], particles_.species[h.j])] +=
+        pair_terms_[term]->pair_stresslet(h, velocity.segment<6>(6 * h.i),
+                                          velocity.segment<6>(6 * h.j), e);
+  }
+  return s;
+}
+
+std::array<double, 3> SuspensionDynamics::contact_fabric_xz(std::span<const double> y) const {
+  std::array<double, 3> sum{}, count{};
+  const auto r = positions(y);
+  const LeesEdwardsBox::Images images = box_.images(strain(y));
+  for (const NeighbourPair& p : neighbours_.pairs()) {
+    const Vec3 d = images.separation(r[p.i], r[p.j]);
+    const double distance = d.norm();
+    if (!(distance < particles_.radius[p.i] + particles_.radius[p.j])) continue;
+    const int type = contact_type(particles_.species[p.i], particles_.species[p.j]);
+    sum[type] += d.x() * d.z() / (distance * distance);
+    count[type] += 1.0;
+  }
+  for (int t = 0; t < 3; ++t) sum[t] = count[t] > 0.0 ? sum[t] / count[t] : 0.0;
+  return sum;
 }
 
 std::vector<ContactRecord> SuspensionDynamics::contact_records(std::span<const double> y) const {

@@ -36,7 +36,13 @@ std::string file_text(const std::filesystem::path& path) {
 
 const std::vector<std::string>& flow_curve_observables() {
   static const std::vector<std::string> names = {
-      "sigma", "eta_r", "f", "f_11", "f_12", "f_22", "Z", "N1", "N2", "pressure", "shear_rate"};
+      "sigma", "eta_r", "f", "f_11", "f_12", "f_22", "Z", "N1", "N2", "pressure", "shear_rate",
+      // By contact type: Z_ij, and the frictional contacts' contact stress (normal and
+      // tangential, sigma_xz) of each type, which the extended model's weights are set beside.
+      "Z_11", "Z_12", "Z_22", "sigma_xz_contact_normal_frictional_11",
+      "sigma_xz_contact_normal_frictional_12", "sigma_xz_contact_normal_frictional_22",
+      "sigma_xz_contact_tangential_11", "sigma_xz_contact_tangential_12",
+      "sigma_xz_contact_tangential_22"};
   return names;
 }
 

@@ -1,5 +1,6 @@
 #include "thicken/simulation/simulation.hpp"
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <cmath>
@@ -120,6 +121,28 @@ std::vector<std::pair<std::string, double>> timeseries_entries(const Observation
                      f.f_by_type[static_cast<std::size_t>(t)]);
     e.emplace_back("sliding_fraction", f.sliding_fraction);
   }
+  // By contact type (M9): each pair part's sigma_xz and pressure, with friction the frictional
+  // contacts' share of each (all of the tangential part is theirs), Z_ij and the fabric.
+  for (const TypedStressPart& part : o.typed_stress_parts) {
+    for (int t = 0; t < 3; ++t) {
+      const std::string type = contact_type_name(t);
+      const Mat3& stress = part.by_type[static_cast<std::size_t>(t)];
+      e.emplace_back("sigma_xz_" + part.name + "_" + type, stress(kFlow, kGradient));
+      e.emplace_back("pressure_" + part.name + "_" + type, pressure(stress));
+      if (!o.has_friction || part.wholly_frictional) continue;
+      const Mat3& fs = part.frictional[static_cast<std::size_t>(t)];
+      e.emplace_back("sigma_xz_" + part.name + "_frictional_" + type, fs(kFlow, kGradient));
+      e.emplace_back("pressure_" + part.name + "_frictional_" + type, pressure(fs));
+    }
+  }
+  for (int t = 0; t < 3; ++t) {
+    const std::size_t k = static_cast<std::size_t>(t);
+    e.emplace_back(std::string("Z_") + contact_type_name(t),
+                   o.particles ? 2.0 * static_cast<double>(o.contacts_by_type[k]) /
+                                     static_cast<double>(o.particles)
+                               : 0.0);
+    e.emplace_back(std::string("fabric_xz_") + contact_type_name(t), o.fabric_xz[k]);
+  }
   e.insert(e.end(), {{"largest_overlap", o.largest_overlap},
                      {"steps", static_cast<double>(s.steps)},
                      {"rhs_evals", static_cast<double>(s.rhs_evals)},
@@ -133,10 +156,19 @@ std::vector<std::string> timeseries_columns(const Observation& o) {
   return c;
 }
 
-std::vector<double> timeseries_row(const Observation& o, const IntegratorStatistics& s,
-                                   double wall_seconds) {
+// The row for a table's columns: a run resumed from a checkpoint of an older version keeps its
+// table's columns (NaN for one this version no longer writes).
+std::vector<double> timeseries_row_for(const std::vector<std::string>& columns,
+                                       const Observation& o, const IntegratorStatistics& s,
+                                       double wall_seconds) {
+  const auto entries = timeseries_entries(o, s, wall_seconds);
   std::vector<double> row;
-  for (const auto& [name, value] : timeseries_entries(o, s, wall_seconds)) row.push_back(value);
+  row.reserve(columns.size());
+  for (const auto& column : columns) {
+    const auto it = std::find_if(entries.begin(), entries.end(),
+                                 [&](const auto& entry) { return entry.first == column; });
+    row.push_back(it != entries.end() ? it->second : std::numeric_limits<double>::quiet_NaN());
+  }
   return row;
 }
 
@@ -386,7 +418,7 @@ class Run {
   double wall_seconds() const { return wall_before_ + seconds_since(wall0_); }
 
   void record(const Observation& o) {
-    const auto row = timeseries_row(o, statistics(), wall_seconds());
+    const auto row = timeseries_row_for(timeseries_->columns(), o, statistics(), wall_seconds());
     timeseries_->write_row(row);
     if (!in_window(o.strain)) return;
     for (std::size_t k = 0; k < row.size(); ++k)

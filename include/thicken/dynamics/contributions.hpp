@@ -27,8 +27,11 @@ struct Contributions {
   std::size_t contacts = 0;                       // pairs with h < 0
   std::array<std::size_t, 3> contacts_by_type{};  // by contact_type: 11, 12, 22
   double largest_overlap = 0.0;                   // max over pairs of -h, 0 if none
+  // Per pair term, the virial split by contact type (11, 12, 22): only when reset asked for it
+  // (an observation), empty otherwise.
+  std::vector<std::array<Mat3, 3>> virial_by_type;
 
-  void reset(std::size_t particles, std::size_t pair_terms);
+  void reset(std::size_t particles, std::size_t pair_terms, bool split_virial_by_type = false);
 };
 
 struct PairInputs {

@@ -76,8 +76,10 @@ class FrictionContacts final : public StatefulContactLaw {
   EventJump on_roots(std::span<const double> springs, std::span<const int> which) override;
   void component_scales(std::span<double> scale) const override;
 
-  // The frictional and the sliding contacts by type.
-  void observe(std::span<const Vec3> r, double strain, Observation& o) const override;
+  // The frictional and the sliding contacts by type, their tangential stress by type, and the
+  // frictional contacts' share of the normal contact stress (M9).
+  void observe(std::span<const Vec3> r, double strain, std::span<const double> springs,
+               Observation& o) const override;
   // The friction state and tangential force.
   void describe(const NeighbourPair& p, const Vec3& n, std::span<const double> springs,
                 ContactRecord& c) const override;

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "thicken/core/vector.hpp"
+#include "thicken/neighbours/neighbour_list.hpp"
 #include "thicken/terms/clm_friction.hpp"
 
 namespace thicken {
@@ -15,6 +16,16 @@ namespace thicken {
 struct StressPart {
   std::string name;  // "solvent", "contact_normal", ...
   Mat3 stress;       // symmetric, in sigma0 units
+};
+
+// A pair part of the stress split by contact type (M9): by_type sums to the part's stress, and
+// frictional is the share of each type's from the pairs that are frictional contacts (for the
+// tangential part, all of it).
+struct TypedStressPart {
+  std::string name;                  // as in stress_parts: "contact_normal", "lubrication", ...
+  std::array<Mat3, 3> by_type{};     // 11, 12, 22 (contact_type), sigma0 units, symmetric
+  std::array<Mat3, 3> frictional{};  // the same from frictional contacts only (with friction)
+  bool wholly_frictional = false;    // frictional is by_type (the tangential part)
 };
 
 // One contact, for per-contact output (io/contact_file).
@@ -41,6 +52,9 @@ struct Observation {
   std::array<std::size_t, 3> frictional_by_type{};  // frictional contacts (F_n >= F*) by type
   std::size_t sliding = 0;                          // frictional contacts on the Coulomb limit
   double largest_overlap = 0.0;                     // in a
+  std::vector<TypedStressPart> typed_stress_parts;  // the pair parts of stress_parts, by type
+  std::array<double, 3> fabric_xz{};                // <n_x n_z> over each type's contacts (0: none)
+  std::vector<NeighbourPair> frictional_pairs;      // the frictional contacts, sorted
   std::vector<ContactRecord> contact_records;       // filled only on request
 };
 

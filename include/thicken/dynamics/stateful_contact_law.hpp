@@ -74,8 +74,11 @@ class StatefulContactLaw {
   // The natural size of each coordinate of its slice in the error test.
   virtual void component_scales(std::span<double> scale) const = 0;
 
-  // Its counts at (r, strain) into o (its stress part comes from virial()).
-  virtual void observe(std::span<const Vec3> r, double strain, Observation& o) const = 0;
+  // Its counts at (r, strain) into o, its stress part split by contact type
+  // (o.typed_stress_parts; its total comes from virial()), and its shares of the other parts
+  // there.
+  virtual void observe(std::span<const Vec3> r, double strain, std::span<const double> state,
+                       Observation& o) const = 0;
   // Its state of contact c of pair p with unit normal n.
   virtual void describe(const NeighbourPair& p, const Vec3& n, std::span<const double> state,
                         ContactRecord& c) const = 0;
