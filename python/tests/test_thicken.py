@@ -64,9 +64,13 @@ def test_a_run_gives_the_clis_results_and_reports_progress(tmp_path):
     assert cli("run", str(tmp_path / "scene.toml"), "--out", str(tmp_path / "cli"),
                "-q").returncode == 0
     other = thicken.read_run(tmp_path / "cli")
-    # The same library code: the same numbers, to the last digit.
+    # The same library code: the same numbers, to the last digit, in every column but the
+    # wall time.
     assert run.summary["eta_r"] == other.summary["eta_r"]
-    assert np.array_equal(run.timeseries["eta_r"], other.timeseries["eta_r"])
+    assert sorted(run.timeseries) == sorted(other.timeseries)
+    for column, values in run.timeseries.items():
+        if column != "wall_seconds":
+            assert np.array_equal(values, other.timeseries[column], equal_nan=True), column
     assert run.timeseries["strain"][-1] == pytest.approx(0.2)
     # The window mean is the summary's (every sample of the window, equally spaced in strain).
     assert run.summary["eta_r"]["mean"] > 1.0
