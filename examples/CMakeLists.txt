@@ -10,5 +10,8 @@ foreach(driver squeeze_flow/squeeze_flow flow_curve/flow_curve accuracy_study/co
     set(out ${CMAKE_CURRENT_BINARY_DIR}/${name}_runs)
     add_test(NAME example.${name}
              COMMAND sh -c "rm -rf '${out}' && '$<TARGET_FILE:${name}>' '${out}'")
+    # The flow curve takes 13 s here and 3-4 min under AddressSanitizer on a loaded machine,
+    # near the suite's 300 s (scripts/sanitize.sh): the drivers get more.
+    set_tests_properties(example.${name} PROPERTIES TIMEOUT 900)
   endif()
 endforeach()

@@ -257,14 +257,19 @@ void SuspensionDynamics::evaluate(std::span<const double> y, bool want_stress) {
 }
 
 Mat3 SuspensionDynamics::stresslet_sum(std::size_t term, const Eigen::VectorXd& velocity,
-                                       const Mat3& e) const {
+                                       const Mat3& e, std::array<Mat3, 3>& by_type,
+                                       const std::vector<NeighbourPair>* only) const {
   Mat3 s = Mat3::Zero();
+  by_type = {Mat3::Zero(), Mat3::Zero(), Mat3::Zero()};
   const auto& hydro = contributions_.hydrodynamics;
   for (std::size_t p = 0; p < hydro.size(); ++p) {
     if (contributions_.hydrodynamics_term[p] != term) continue;
     const auto& h = hydro[p];
-    s += pair_terms_[term]->pair_stresslet(h, velocity.segment<6>(6 * h.i),
-                                           velocity.segment<6>(6 * h.j), e);
+    if (only && !std::binary_search(only->begin(), only->end(), NeighbourPair{h.i, h.j})) continue;
+    const Mat3 pair = pair_terms_[term]->pair_stresslet(h, velocity.segment<6>(6 * h.i),
+                                                        velocity.segment<6>(6 * h.j), e);
+    s += pair;
+    by_type[contact_type(particles_.species[h.i], particles_.species[h.j])] += pair;
   }
   return s;
 }
@@ -418,8 +423,8 @@ Observation SuspensionDynamics::observe(double t, std::span<const double> y, boo
     TypedStressPart& typed = o.typed_stress_parts.emplace_back();
     typed.name = pair_terms_[k]->stress_part();
     if (pair_terms_[k]->has_pair_resistance()) {
-      part = stresslet_sum(k, balance_.velocity(), e);  // -R_SU (U - U_inf) + R_SE : E (M7)
-      typed.by_type = stresslets_by_type(k, balance_.velocity(), e, nullptr);
+      // -R_SU (U - U_inf) + R_SE : E (M7)
+      part = stresslet_sum(k, balance_.velocity(), e, typed.by_type);
     } else {
       const Mat3& w = contributions_.virial[k];
       part = 0.5 * (w + w.transpose());
@@ -443,8 +448,8 @@ Observation SuspensionDynamics::observe(double t, std::span<const double> y, boo
   if (has_friction())
     for (std::size_t k = 0; k < pair_terms_.size(); ++k)
       if (pair_terms_[k]->has_pair_resistance()) {
-        o.typed_stress_parts[k].frictional =
-            stresslets_by_type(k, balance_.velocity(), e, &o.frictional_pairs);
+        stresslet_sum(k, balance_.velocity(), e, o.typed_stress_parts[k].frictional,
+                      &o.frictional_pairs);
         for (Mat3& m : o.typed_stress_parts[k].frictional) m *= scale;
       }
   o.fabric_xz = contact_fabric_xz(y);
@@ -452,22 +457,6 @@ Observation SuspensionDynamics::observe(double t, std::span<const double> y, boo
   for (const auto& part : o.stress_parts) o.total_stress += part.stress;
   if (want_contacts) o.contact_records = contact_records(y);
   return o;
-}
-
-std::array<Mat3, 3> SuspensionDynamics::stresslets_by_type(
-    std::size_t term, const Eigen::VectorXd& velocity, const Mat3& e,
-    const std::vector<NeighbourPair>* only) const {
-  std::array<Mat3, 3> s{Mat3::Zero(), Mat3::Zero(), Mat3::Zero()};
-  const auto& hydro = contributions_.hydrodynamics;
-  for (std::size_t p = 0; p < hydro.size(); ++p) {
-    if (contributions_.hydrodynamics_term[p] != term) continue;
-    const auto& h = hydro[p];
-    if (only && !std::binary_search(only->begin(), only->end(), NeighbourPair{h.i, h.j})) continue;
-    s[contact_type(particles_.species[h.i], particles_.species[h.j])] +=
-        pair_terms_[term]->pair_stresslet(h, velocity.segment<6>(6 * h.i),
-                                          velocity.segment<6>(6 * h.j), e);
-  }
-  return s;
 }
 
 std::array<double, 3> SuspensionDynamics::contact_fabric_xz(std::span<const double> y) const {

@@ -139,11 +139,11 @@ class SuspensionDynamics final : public OdeSystem {
   void write_rates(std::span<const double> y, std::span<double> ydot);
   // The xz part of the rate-independent virial sum (contact and spring terms, not / V).
   double contact_virial_xz() const;
-  Mat3 stresslet_sum(std::size_t term, const Eigen::VectorXd& velocity, const Mat3& e) const;
-  // The same by contact type, over the pairs in *only (sorted) if given, else over all.
-  std::array<Mat3, 3> stresslets_by_type(std::size_t term, const Eigen::VectorXd& velocity,
-                                         const Mat3& e,
-                                         const std::vector<NeighbourPair>* only) const;
+  // The stresslet sum of term's pairs (M7), and into by_type its split by contact type; over the
+  // pairs in *only (sorted) if given, else over all.
+  Mat3 stresslet_sum(std::size_t term, const Eigen::VectorXd& velocity, const Mat3& e,
+                     std::array<Mat3, 3>& by_type,
+                     const std::vector<NeighbourPair>* only = nullptr) const;
   // <n_x n_z> over the contacts of each type at y (0 for a type with none).
   std::array<double, 3> contact_fabric_xz(std::span<const double> y) const;
   // The centres and the strain; the laws' slices follow.
