@@ -86,17 +86,21 @@ def test_results_are_never_overwritten_unless_asked(tmp_path):
 
 
 def test_ctrl_c_stops_a_run_cleanly_and_it_resumes(tmp_path):
-    scene = dict(SMALL, run=dict(SMALL["run"], strain=2.0, checkpoint_interval=0.1))
+    # Strain 4 takes about 1.5 s, and progress reports come every 0.5 s: the first comes mid-run,
+    # and the SIGINT it sends stops the run at its next step.
+    scene = dict(SMALL, run=dict(SMALL["run"], strain=4.0, checkpoint_interval=0.1))
+    sent = []
 
     def interrupt(done, total, seconds):
-        if done > 0.3:
+        if done < total and not sent:
+            sent.append(done)
             os.kill(os.getpid(), signal.SIGINT)
 
     with pytest.raises(KeyboardInterrupt):
         thicken.run(thicken.Scene.from_dict(scene), tmp_path / "out", progress=interrupt)
     stopped = thicken.read_run(tmp_path / "out")
     assert stopped.status == "stopped"
-    assert 0.3 < stopped.summary["final_strain"] < 2.0
+    assert sent[0] <= stopped.summary["final_strain"] < 4.0
     resumed = thicken.run(None, tmp_path / "out", start="resume")
     assert resumed.status == "complete"
 
