@@ -11,7 +11,8 @@ Writes PNG and SVG files into SWEEP_DIR/figures (or --out):
   jamming_fraction   phi_J^WC(sigma) from f (Eq. 2)                                 [Fig. 4b]
   wc_predictions     data against WC and extended-WC predictions per xi             [Figs. 4d, 6, 7c]
   kappa_delta        kappa_ij, f_ij^inf and Delta_ij against xi                     [Figs. 8, 9]
-Needs Debian's python3-matplotlib and the build's Python package (build/python, python/README.md).
+Needs Debian's python3-matplotlib and numpy; it reads through the package's pure-Python readers
+(python/thicken/results.py), so no build is needed.
 """
 import argparse
 import json
@@ -23,9 +24,10 @@ import matplotlib
 
 try:
     import thicken
-except ImportError:  # the package as the build assembles it (python/README.md)
-    sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "build",
-                                    "python"))
+except ImportError:  # the package as the build assembles it, else its sources: the readers are
+    # pure Python (python/README.md)
+    ROOT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
+    sys.path[:0] = [os.path.join(ROOT, "build", "python"), os.path.join(ROOT, "python")]
     import thicken
 
 matplotlib.use("Agg")

@@ -1,4 +1,4 @@
-// The compiled core of the Python package (python/thicken/__init__.py): scene validation and a
+// The compiled core of the Python package (python/thicken/): scene validation and a
 // run in its directory, through the library functions the command line calls
 // (io/scene_file, simulation/run_in_directory). Errors keep the CLI's messages.
 #include <pybind11/functional.h>
@@ -80,20 +80,21 @@ py::tuple run(std::optional<std::string> text, const std::string& origin,
 
 PYBIND11_MODULE(_thicken, m) {
   m.doc() = "thicken's compiled core; use the package `thicken`";
-  // Bad input, as the CLI's exit code 2: the message names the key, the value and what is allowed.
-  static py::exception<thicken::InputError> input_error(m, "InputError", PyExc_ValueError);
-  // A run that could not go on (the CLI's exit code 1); its summary and checkpoint are written.
-  static py::exception<thicken::RunFailure> run_failure(m, "RunFailure", PyExc_RuntimeError);
-  static py::exception<thicken::Error> error(m, "Error", PyExc_RuntimeError);
+  // The exceptions are the package's (thicken/errors.py), so that the readers raise the same
+  // classes without this module; what() keeps the CLI's message.
   py::register_exception_translator([](std::exception_ptr p) {
+    const auto raise = [](const char* name, const std::exception& e) {
+      const py::object type = py::module_::import("thicken.errors").attr(name);
+      PyErr_SetString(type.ptr(), e.what());
+    };
     try {
       if (p) std::rethrow_exception(p);
     } catch (const thicken::InputError& e) {
-      input_error(e.what());
+      raise("InputError", e);
     } catch (const thicken::RunFailure& e) {
-      run_failure(e.what());
+      raise("RunFailure", e);
     } catch (const thicken::Error& e) {
-      error(e.what());
+      raise("Error", e);
     }
   });
   m.def(

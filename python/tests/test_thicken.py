@@ -128,3 +128,42 @@ def test_with_values_sets_keys_by_dotted_name_and_validates():
     assert scene.settings["particles"]["count"] == 80
     with pytest.raises(thicken.InputError, match="terms.friction.mu = -1"):
         scene.with_values({"terms.friction.mu": -1.0})
+
+
+def test_the_readers_work_without_the_compiled_core(tmp_path):
+    # The package's sources alone (python/, no _thicken built): a run made by the CLI reads,
+    # and a scene says what it needs.
+    (tmp_path / "scene.toml").write_text(thicken.Scene.from_dict(SMALL).text)
+    assert cli("run", str(tmp_path / "scene.toml"), "--out", str(tmp_path / "run"),
+               "-q").returncode == 0
+    script = (
+        "import thicken, json, sys\n"
+        "run = thicken.read_run(sys.argv[1])\n"
+        "print(json.dumps([run.status, run.summary['eta_r']['mean'], len(run.timeseries['strain'])]))\n"
+        "try:\n"
+        "    thicken.Scene.from_string('')\n"
+        "except ImportError as e:\n"
+        "    print(e)\n"
+        "try:\n"
+        "    thicken.read_run(sys.argv[1] + '/nothing')\n"
+        "except thicken.InputError as e:\n"
+        "    print(type(e).__name__, isinstance(e, ValueError), isinstance(e, thicken.Error))\n")
+    result = subprocess.run(["/usr/bin/python3", "-c", script, str(tmp_path / "run")],
+                            capture_output=True, text=True, cwd=tmp_path,
+                            env=dict(os.environ, PYTHONPATH=str(SOURCE / "python")))
+    assert result.returncode == 0, result.stderr
+    first, second, third = result.stdout.splitlines()
+    status, eta_r, rows = json.loads(first)
+    with_core = thicken.read_run(tmp_path / "run")
+    assert (status, eta_r, rows) == ("complete", with_core.summary["eta_r"]["mean"],
+                                     len(with_core.timeseries["strain"]))
+    assert "compiled core (_thicken) is not importable" in second
+    assert third == "InputError True True"
+
+
+def test_the_cores_errors_are_the_packages_classes():
+    with pytest.raises(thicken.InputError) as error:
+        thicken.run(thicken.Scene.from_dict(SMALL), "unused", start="sideways")
+    assert type(error.value) is thicken.errors.InputError
+    assert isinstance(error.value, thicken.Error) and isinstance(error.value, ValueError)
+    assert 'start = "sideways" is not allowed' in str(error.value)
