@@ -124,9 +124,15 @@ set(CPACK_GENERATOR DEB)
 set(CPACK_PACKAGE_NAME thicken)
 set(CPACK_PACKAGE_CONTACT "thicken developers <thicken@localhost>")
 set(CPACK_PACKAGE_DESCRIPTION_SUMMARY
-    "Shear rheology of dense non-Brownian suspensions: library, headers, CMake package, CLI")
+    "Shear rheology of dense non-Brownian suspensions: library, headers, CMake package, CLI, Python")
 set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
 set(CPACK_DEBIAN_PACKAGE_DEPENDS
     "libsundials-dev, libeigen3-dev, libnanoflann-dev, libtomlplusplus-dev, nlohmann-json3-dev")
+if(THICKEN_PYTHON)  # the module is built for this interpreter's ABI only
+  set(python_version ${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR})
+  math(EXPR python_next "${Python3_VERSION_MINOR} + 1")
+  string(APPEND CPACK_DEBIAN_PACKAGE_DEPENDS ", python3 (>= ${python_version}~), "
+         "python3 (<< ${Python3_VERSION_MAJOR}.${python_next}), python3-numpy")
+endif()
 include(CPack)

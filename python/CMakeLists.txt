@@ -25,3 +25,9 @@ if(THICKEN_BUILD_TESTS)
   set_tests_properties(example.python_flow_curve PROPERTIES
     ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python" TIMEOUT 300)
 endif()
+
+# Installed where Debian's /usr/bin/python3 finds packages under /usr (the .deb's prefix);
+# under another prefix, PYTHONPATH=PREFIX/lib/python3/dist-packages.
+set(THICKEN_PYTHON_INSTALL_DIR lib/python3/dist-packages/thicken)
+install(TARGETS _thicken LIBRARY DESTINATION ${THICKEN_PYTHON_INSTALL_DIR})
+install(FILES ${THICKEN_PYTHON_SOURCES} DESTINATION ${THICKEN_PYTHON_INSTALL_DIR})

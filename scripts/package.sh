@@ -2,7 +2,8 @@
 # The installable package, checked as its users would use it: `cmake --install` into a prefix
 # and a small program of one's own built against it (examples/consumer), then the Debian
 # package (cpack -G DEB) installed with dpkg, its `thicken` run and the same program built
-# against /usr. CI runs it. Removes the package again if it was not installed before.
+# against /usr, and `import thicken` from both where the Python module is built. CI runs it.
+# Removes the package again if it was not installed before.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build_dir=${BUILD_DIR:-build}
@@ -18,6 +19,10 @@ cmake --install "$build_dir" --prefix "$work/prefix" > "$work/install.log"
 cmake -S examples/consumer -B "$work/consumer" -DCMAKE_PREFIX_PATH="$work/prefix" > /dev/null
 cmake --build "$work/consumer" > /dev/null
 "$work/consumer/consumer" "$work/run-prefix"
+python_check='import thicken; s = thicken.Scene.default(); print("package: import thicken", thicken.__version__, "from", thicken.__file__)'
+if [[ -d "$work/prefix/lib/python3/dist-packages/thicken" ]]; then
+  (cd "$work" && PYTHONPATH="$work/prefix/lib/python3/dist-packages" /usr/bin/python3 -c "$python_check")
+fi
 
 echo "package: cpack -G DEB"
 (cd "$build_dir" && cpack -G DEB > "$work/cpack.log")
@@ -31,5 +36,8 @@ $sudo dpkg -i "$deb" > /dev/null
 cmake -S examples/consumer -B "$work/consumer-deb" > /dev/null
 cmake --build "$work/consumer-deb" > /dev/null
 "$work/consumer-deb/consumer" "$work/run-deb-consumer"
+if dpkg-deb --contents "$deb" | grep -q "dist-packages/thicken/__init__.py"; then
+  (cd "$work" && /usr/bin/python3 -c "$python_check")
+fi
 [[ $was_installed -eq 1 ]] || $sudo dpkg -r thicken > /dev/null
 echo "package: ok"
