@@ -167,3 +167,16 @@ def test_the_cores_errors_are_the_packages_classes():
     assert type(error.value) is thicken.errors.InputError
     assert isinstance(error.value, thicken.Error) and isinstance(error.value, ValueError)
     assert 'start = "sideways" is not allowed' in str(error.value)
+
+
+def test_a_protocol_run_reads_as_its_stages(tmp_path):
+    # Two stresses in one run: stages.csv by column, one row per stage, each holding its stress.
+    scene = json.loads(json.dumps(SMALL))
+    del scene["control"]["shear_stress"]
+    scene["control"]["stage"] = [{"shear_stress": [2.0, 8.0], "steps": 2, "strain": 0.1}]
+    del scene["run"]["strain"], scene["run"]["average_from"]
+    run = thicken.run(thicken.Scene.from_dict(scene), tmp_path / "out")
+    assert list(run.stages["control_value"]) == [2.0, 8.0]
+    assert np.allclose(run.stages["sigma_xz"], [2.0, 8.0], rtol=1e-8)
+    assert list(np.unique(run.timeseries["stage"])) == [0.0, 1.0]
+    assert run.summary["stages"][1]["means"]["eta_r"]["mean"] == run.stages["eta_r"][1]

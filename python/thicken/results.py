@@ -27,7 +27,8 @@ def _read_columns(path):
 
 class Run:
     """The results in a run directory: summary.json as a dict, timeseries.csv as numpy arrays
-    by column (a pandas DataFrame from to_pandas() where python3-pandas is installed)."""
+    by column (a pandas DataFrame from to_pandas() where python3-pandas is installed), and for a
+    protocol ([[control.stage]]) stages.csv by column: one row per stage."""
 
     def __init__(self, directory):
         self.directory = Path(directory)
@@ -38,6 +39,8 @@ class Run:
         self.summary = json.loads(path.read_text())
         series = self.directory / "timeseries.csv"
         self.timeseries = _read_columns(series) if series.is_file() else {}
+        stages = self.directory / "stages.csv"
+        self.stages = _read_columns(stages) if stages.is_file() else {}
 
     @property
     def status(self):

@@ -20,7 +20,9 @@ def _toml_value(value, key):
         return json.dumps(value)  # a TOML basic string is a JSON string
     if isinstance(value, (list, tuple)):
         return "[" + ", ".join(_toml_value(v, key) for v in value) + "]"
-    raise InputError(f"{key} = {value!r} is not allowed: a number, string, boolean or list")
+    if isinstance(value, dict):  # an inline table, e.g. a [[control.stage]] in a list
+        return "{" + ", ".join(f"{k} = {_toml_value(v, f'{key}.{k}')}" for k, v in value.items()) + "}"
+    raise InputError(f"{key} = {value!r} is not allowed: a number, string, boolean, list or dict")
 
 
 def _toml_text(tables, prefix=""):

@@ -10,7 +10,9 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <optional>
+#include <string>
 
 #include "thicken/core/error.hpp"
 #include "thicken/core/number_text.hpp"
@@ -78,21 +80,50 @@ double nan_fault_strain() {
 #endif
 }
 
-void print_summary(const RunSummary& summary, const std::filesystem::path& out) {
-  const auto dir = std::filesystem::absolute(out).lexically_normal();
-  std::cout << "results in " << dir.string() << ": timeseries.csv, summary.json, final.xyz\n";
-  if (const double eta = summary.mean("eta_r"); std::isfinite(eta))
-    std::cout << "eta_r = " << eta << " (steady-state mean), " << summary.wall_seconds << " s\n";
-  for (const auto& [column, c] : summary.steady_checks) {
+void warn_unsteady(const std::map<std::string, HalvesCheck>& checks, const std::string& window,
+                   const std::string& advice) {
+  for (const auto& [column, c] : checks) {
     if (c.steady) continue;
-    std::cerr << "thicken: warning: " << column << " is not steady over the averaging window";
+    std::cerr << "thicken: warning: " << column << " is not steady over " << window;
     if (std::isfinite(c.drift_error))
       std::cerr << " (its halves' means " << c.first_half << " and " << c.second_half
                 << " differ by more than 3 errors, " << c.drift_error << ")";
     else
       std::cerr << " (too few samples in the window to tell)";
-    std::cerr << "; lengthen [run] strain or move average_from later\n";
+    std::cerr << "; " << advice << "\n";
   }
+}
+
+// A protocol's flow curve: one line per stage, as stages.csv has it.
+void print_stages(const RunSummary& summary) {
+  const bool stress = control_of(summary).mode == "stress";
+  std::cout << "stage  " << (stress ? "sigma/sigma0" : "shear_rate") << "  eta_r  f"
+            << "  (stages.csv)\n";
+  for (std::size_t k = 0; k < summary.stages.size(); ++k) {
+    const StageSummary& st = summary.stages[k];
+    std::cout << k << "  " << st.control_value << "  " << st.mean("eta_r") << "  " << st.mean("f")
+              << (st.complete ? "" : "  (not complete)") << (st.steady ? "" : "  (not steady)")
+              << "\n";
+  }
+}
+
+void print_summary(const RunSummary& summary, const std::filesystem::path& out) {
+  const auto dir = std::filesystem::absolute(out).lexically_normal();
+  std::cout << "results in " << dir.string() << ": timeseries.csv, "
+            << (summary.stages.empty() ? "" : "stages.csv, ") << "summary.json, final.xyz\n";
+  if (!summary.stages.empty()) {
+    print_stages(summary);
+    std::cout << summary.wall_seconds << " s\n";
+    for (std::size_t k = 0; k < summary.stages.size(); ++k)
+      if (summary.stages[k].complete)
+        warn_unsteady(summary.stages[k].steady_checks, "stage " + std::to_string(k) + "'s window",
+                      "lengthen the stage's strain or move its average_from later");
+    return;
+  }
+  if (const double eta = summary.mean("eta_r"); std::isfinite(eta))
+    std::cout << "eta_r = " << eta << " (steady-state mean), " << summary.wall_seconds << " s\n";
+  warn_unsteady(summary.steady_checks, "the averaging window",
+                "lengthen [run] strain or move average_from later");
 }
 
 }  // namespace

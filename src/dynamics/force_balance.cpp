@@ -23,11 +23,19 @@ ForceBalance::ForceBalance(const Control& control, std::vector<double> translati
       throw InputError("terms.stokes_drag", "(missing)",
                        "present: the force balance (M3) needs a resistance on every particle");
   if (with_pair_resistance) solver_ = make_resistance_solver(settings);
+  set_control(control);
+  velocity_.setZero(6 * static_cast<Eigen::Index>(drag_translational_.size()));
+}
+
+void ForceBalance::set_control(const Control& control) {
+  if (control.index() != control_.index())
+    throw Error("the force balance's control cannot change mode (rate or stress) within a run");
+  control_ = control;
   if (const auto* rate = std::get_if<RateControl>(&control_))
     shear_rate_ = rate->shear_rate;
   else
     target_stress_ = std::get<StressControl>(control_).shear_stress * units::sigma0;
-  velocity_.setZero(6 * static_cast<Eigen::Index>(drag_translational_.size()));
+  forget_history();
 }
 
 void ForceBalance::forget_history() {

@@ -52,24 +52,36 @@ S fields_from_json(const json& j) {
 
 // Top-level entries that are no observable's window mean.
 const std::set<std::string>& report_keys() {
-  static const std::set<std::string> keys = {"status",
-                                             "failure",
-                                             "jammed",
-                                             "version",
-                                             "scene",
-                                             "initial_configuration",
-                                             "averaging_window",
-                                             "steady_state",
-                                             "solver",
-                                             "force_balance",
-                                             "neighbour_builds",
-                                             "time_split",
-                                             "events",
-                                             "checkpoints",
-                                             "final_strain",
-                                             "final_time",
-                                             "wall_seconds"};
+  static const std::set<std::string> keys = {
+      "status",           "failure",       "jammed",
+      "version",          "scene",         "initial_configuration",
+      "averaging_window", "steady_state",  "stages",
+      "solver",           "force_balance", "neighbour_builds",
+      "time_split",       "events",        "checkpoints",
+      "final_strain",     "final_time",    "wall_seconds"};
   return keys;
+}
+
+json steady_json(double tolerance_errors, bool steady,
+                 const std::map<std::string, HalvesCheck>& checks) {
+  json out = {{"tolerance_errors", tolerance_errors}, {"steady", steady}};
+  for (const auto& [column, c] : checks)
+    out[column] = {{"first_half", number(c.first_half)},
+                   {"second_half", number(c.second_half)},
+                   {"drift", number(c.drift)},
+                   {"drift_error", number(c.drift_error)},
+                   {"steady", c.steady}};
+  return out;
+}
+
+std::map<std::string, HalvesCheck> steady_checks_from_json(const json& steady) {
+  std::map<std::string, HalvesCheck> checks;
+  for (const auto& [key, value] : steady.items())
+    if (value.is_object())
+      checks[key] = {number_or(value, "first_half"), number_or(value, "second_half"),
+                     number_or(value, "drift"), number_or(value, "drift_error"),
+                     value.value("steady", false)};
+  return checks;
 }
 
 RunStatus status_from_name(const std::string& name) {
@@ -96,6 +108,11 @@ std::string_view run_status_name(RunStatus status) {
 }
 
 double RunSummary::mean(const std::string& column) const {
+  const auto it = means.find(column);
+  return it == means.end() ? kNotMeasured : it->second.mean;
+}
+
+double StageSummary::mean(const std::string& column) const {
   const auto it = means.find(column);
   return it == means.end() ? kNotMeasured : it->second.mean;
 }
@@ -138,14 +155,25 @@ json to_json(const RunSummary& s) {
                            {"samples", s.window_samples}};
   for (const auto& [column, m] : s.means)
     j[column] = {{"mean", number(m.mean)}, {"sem", number(m.sem)}};
-  json steady = {{"tolerance_errors", s.steady_tolerance_errors}, {"steady", s.steady}};
-  for (const auto& [column, c] : s.steady_checks)
-    steady[column] = {{"first_half", number(c.first_half)},
-                      {"second_half", number(c.second_half)},
-                      {"drift", number(c.drift)},
-                      {"drift_error", number(c.drift_error)},
-                      {"steady", c.steady}};
-  j["steady_state"] = steady;
+  j["steady_state"] = steady_json(s.steady_tolerance_errors, s.steady, s.steady_checks);
+  if (!s.stages.empty()) {
+    j["stages"] = json::array();
+    for (const StageSummary& stage : s.stages) {
+      json means = json::object();
+      for (const auto& [column, m] : stage.means)
+        means[column] = {{"mean", number(m.mean)}, {"sem", number(m.sem)}};
+      j["stages"].push_back(
+          {{"control_value", number(stage.control_value)},
+           {"from", stage.from},
+           {"to", stage.to},
+           {"averaging_window",
+            {{"from", stage.window_from}, {"to", stage.to}, {"samples", stage.window_samples}}},
+           {"complete", stage.complete},
+           {"means", means},
+           {"steady_state",
+            steady_json(s.steady_tolerance_errors, stage.steady, stage.steady_checks)}});
+    }
+  }
   j["solver"] = to_json(s.solver);
   j["solver"]["method"] = s.method;
   if (s.force_balance) {
@@ -198,11 +226,25 @@ RunSummary run_summary_from_json(const json& j) {
   const json& steady = object_or_empty(j, "steady_state");
   s.steady = steady.value("steady", false);
   s.steady_tolerance_errors = number_or(steady, "tolerance_errors", 3.0);
-  for (const auto& [key, value] : steady.items())
-    if (value.is_object())
-      s.steady_checks[key] = {number_or(value, "first_half"), number_or(value, "second_half"),
-                              number_or(value, "drift"), number_or(value, "drift_error"),
-                              value.value("steady", false)};
+  s.steady_checks = steady_checks_from_json(steady);
+  if (j.contains("stages") && j["stages"].is_array())
+    for (const json& entry : j["stages"]) {
+      StageSummary stage;
+      stage.control_value = number_or(entry, "control_value");
+      stage.from = number_or(entry, "from", 0.0);
+      stage.to = number_or(entry, "to", 0.0);
+      const json& window = object_or_empty(entry, "averaging_window");
+      stage.window_from = number_or(window, "from", 0.0);
+      stage.window_samples = static_cast<std::size_t>(integer_or(window, "samples"));
+      stage.complete = entry.value("complete", false);
+      for (const auto& [key, value] : object_or_empty(entry, "means").items())
+        if (value.is_object())
+          stage.means[key] = {number_or(value, "mean"), number_or(value, "sem")};
+      const json& stage_steady = object_or_empty(entry, "steady_state");
+      stage.steady = stage_steady.value("steady", false);
+      stage.steady_checks = steady_checks_from_json(stage_steady);
+      s.stages.push_back(std::move(stage));
+    }
   const json& solver = object_or_empty(j, "solver");
   s.solver = fields_from_json<IntegratorStatistics>(solver);
   s.method = text_or(solver, "method");

@@ -88,6 +88,12 @@ Rule<double> number(Interval i) {
           std::string(i.hi == infinity ? "a finite number " : "a number ") + describe(i)};
 }
 
+Rule<double> number(Interval i, std::string_view note) {
+  Rule<double> rule = number(i);
+  rule.allowed += " (" + std::string(note) + ")";
+  return rule;
+}
+
 Rule<std::int64_t> integer(Interval i) {
   return {[i](std::int64_t x) { return i.contains(static_cast<double>(x)); },
           "an integer " + describe(i)};
@@ -297,6 +303,26 @@ class TableReader {
     return TableReader(source_, *sub, dotted(path_, key), std::move(known), noun);
   }
 
+  // An array of tables ([[key]]), each with the keys it may hold; empty when absent. Each
+  // reader's path names its element: key[1], key[2], ...
+  std::vector<TableReader> tables(std::string_view key, std::vector<std::string_view> known,
+                                  std::string_view allowed) const {
+    const toml::node* found = node(key);
+    if (found == nullptr) return {};
+    const toml::array* array = found->as_array();
+    if (array == nullptr || array->empty() || !array->is_array_of_tables())
+      refuse(key, wrong_type(*found), std::string(allowed));
+    std::vector<TableReader> out;
+    for (std::size_t k = 0; k < array->size(); ++k)
+      out.emplace_back(source_, *array->get(k)->as_table(),
+                       dotted(path_, key) + "[" + std::to_string(k + 1) + "]", known);
+    return out;
+  }
+  bool is_array(std::string_view key) const {
+    const toml::node* found = node(key);
+    return found != nullptr && found->is_array();
+  }
+
   // As table(), but absence is an error; allowed says what is expected there.
   TableReader required_table(std::string_view key, std::vector<std::string_view> known,
                              std::string_view allowed, std::string_view noun = "key") const {
@@ -457,22 +483,91 @@ ParticleSource parse_particles(const TableReader& top,
   return p;
 }
 
-Control parse_control(const TableReader& top) {
-  const TableReader t = top.required_table("control", {"mode", "shear_rate", "shear_stress"},
-                                           "a table [control] with mode");
+// A stage as written: its value (a ramp's are log-spaced), its strain and window, each per stage.
+struct StageEntry {
+  std::vector<double> values;
+  double strain = 0.0;
+  double average_from = 0.0;
+};
+
+struct ParsedControl {
+  Control first;
+  std::vector<StageEntry> stages;  // empty without [[control.stage]]
+};
+
+Control with_value(bool rate, double value) {
+  if (rate) return RateControl{value};
+  return StressControl{value};
+}
+
+ParsedControl parse_control(const TableReader& top) {
+  const TableReader t = top.required_table(
+      "control", {"mode", "shear_rate", "shear_stress", "stage"}, "a table [control] with mode");
   const std::string mode = t.get<std::string>("mode", one_of({rate_mode_name, stress_mode_name}));
   // Each mode takes its own key and refuses the other's.
   const bool rate = mode == rate_mode_name;
+  const std::string_view own = rate ? "shear_rate" : "shear_stress";
   const std::string_view other = rate ? "shear_stress" : "shear_rate";
   if (t.has(other))
     t.refuse(other, t.written(other),
-             "absent with mode = \"" + mode + "\" (it takes " +
-                 (rate ? "shear_rate" : "shear_stress") + ")");
+             "absent with mode = \"" + mode + "\" (it takes " + std::string(own) + ")");
   // Beyond these the run fails or overflows for want of range rather than physics (1e-300 gave
   // NaN, 1e300 a zero viscosity); both ends were run on the default scene.
   const Rule<double> range = number(closed(1e-6, 1e6));
-  if (rate) return RateControl{t.get<double>("shear_rate", range)};
-  return StressControl{t.get<double>("shear_stress", range)};
+  ParsedControl parsed;
+  const std::vector<TableReader> stages = t.tables(
+      "stage", {own, "steps", "strain", "average_from"},
+      "an array of tables [[control.stage]], each with " + std::string(own) + " and strain");
+  if (stages.empty()) {
+    parsed.first = with_value(rate, t.get<double>(own, range));
+    return parsed;
+  }
+  if (t.has(own))
+    t.refuse(own, t.written(own),
+             "absent with [[control.stage]] (each stage gives its own " + std::string(own) + ")");
+  for (const TableReader& stage : stages) {
+    StageEntry entry;
+    if (stage.is_array(own)) {  // a log ramp: steps stages from the first value to the second
+      entry.values = stage.get_numbers(own, range);
+      if (entry.values.size() != 2)
+        stage.refuse(own, stage.written(own),
+                     "a number, or [first, last] of a ramp of `steps` log-spaced stages");
+      const int steps = stage.get<int>("steps", integer(closed(2, 1000)));
+      const double first = entry.values[0], last = entry.values[1];
+      entry.values.clear();
+      for (int k = 0; k < steps; ++k)
+        entry.values.push_back(first *
+                               std::pow(last / first, static_cast<double>(k) / (steps - 1)));
+      entry.values.back() = last;
+    } else {
+      entry.values = {stage.get<double>(own, range)};
+      if (stage.has("steps"))
+        stage.refuse(
+            "steps", stage.written("steps"),
+            "absent for one value (a ramp gives " + std::string(own) + " = [first, last])");
+    }
+    entry.strain = stage.get<double>("strain", number(above(0.0)));
+    entry.average_from = stage.get<double>(
+        "average_from", number(closed_open(0.0, entry.strain), "below the stage's strain"),
+        entry.strain / 2);
+    parsed.stages.push_back(entry);
+  }
+  parsed.first = with_value(rate, parsed.stages.front().values.front());
+  return parsed;
+}
+
+// The stages laid end to end from the run's start (strain 0).
+ControlProtocol lay_out(const ParsedControl& parsed) {
+  ControlProtocol protocol;
+  const bool rate = std::holds_alternative<RateControl>(parsed.first);
+  double at = 0.0;
+  for (const StageEntry& entry : parsed.stages)
+    for (double value : entry.values) {
+      protocol.stages.push_back(
+          {with_value(rate, value), at, at + entry.strain, at + entry.average_from});
+      at += entry.strain;
+    }
+  return protocol;
 }
 
 std::vector<TermParams> parse_terms(const TableReader& top, const Source& source) {
@@ -572,10 +667,10 @@ ForceBalanceSettings parse_force_balance(const TableReader& top) {
 }
 
 // A number rule whose bounds come from other keys; the note says which.
-Rule<double> number(Interval i, std::string_view note) {
-  Rule<double> rule = number(i);
-  rule.allowed += " (" + std::string(note) + ")";
-  return rule;
+// Whether `part` is a whole number of intervals.
+bool is_whole_multiple(double part, double interval) {
+  const double n = part / interval;
+  return std::abs(n - std::round(n)) <= 1e-9 * std::max(1.0, n);
 }
 
 void parse_run(const TableReader& top, RunSetup& setup) {
@@ -583,15 +678,25 @@ void parse_run(const TableReader& top, RunSetup& setup) {
       "run",
       {"strain", "output_interval", "average_from", "average_to", "trajectory_interval",
        "contact_strains", "checkpoint_interval", "max_overlap", "jammed_viscosity"},
-      "a table [run] with strain");
-  const double strain = t.get<double>("strain", number(above(0.0)));
+      setup.protocol.empty() ? "a table [run] with strain" : "a table [run]");
+  const std::vector<ControlStage>& stages = setup.protocol.stages;
+  // With stages, the strain and the windows are theirs.
+  if (!stages.empty())
+    for (const char* key : {"strain", "average_from", "average_to"})
+      if (t.has(key))
+        t.refuse(key, t.written(key),
+                 "absent with [[control.stage]] (the stages give the strain and the windows)");
+  const double strain =
+      stages.empty() ? t.get<double>("strain", number(above(0.0))) : stages.back().to;
   setup.strain = strain;
   // The default interval is the whole fraction of the strain nearest to 0.01 (at most the
-  // strain), so that leaving the key out is always valid.
+  // strain), so that leaving the key out is always valid; with stages, of the shortest stage.
   const OutputSettings defaults;
-  const double whole =
-      std::clamp(std::round(strain / defaults.interval), 1.0, static_cast<double>(max_output_rows));
-  const double interval = strain / whole;
+  double shortest = strain;
+  for (const ControlStage& stage : stages) shortest = std::min(shortest, stage.to - stage.from);
+  const double whole = std::clamp(std::round(shortest / defaults.interval), 1.0,
+                                  static_cast<double>(max_output_rows));
+  const double interval = shortest / whole;
   setup.output.interval = t.get<double>(
       "output_interval", number(open_closed(0.0, strain), "at most run.strain"), interval);
   // The last output sits at run.strain, and every output interval spans the same strain (the
@@ -602,19 +707,30 @@ void parse_run(const TableReader& top, RunSetup& setup) {
     t.refuse("output_interval", format_number(setup.output.interval),
              "at least run.strain / " + std::to_string(max_output_rows) + " (at most " +
                  std::to_string(max_output_rows) + " rows of timeseries.csv)");
-  if (std::abs(outputs - std::round(outputs)) > 1e-9 * std::max(1.0, outputs))
+  if (!is_whole_multiple(strain, setup.output.interval))
     t.refuse("output_interval", format_number(setup.output.interval),
              "a whole fraction of run.strain = " + format_number(strain) +
                  " (the last row sits at run.strain)");
+  // A stage starts and ends on an output, where the run restarts with its value.
+  for (const ControlStage& stage : stages)
+    if (!is_whole_multiple(stage.to - stage.from, setup.output.interval))
+      t.refuse("output_interval", format_number(setup.output.interval),
+               "a whole fraction of every stage's strain (one is " +
+                   format_number(stage.to - stage.from) + ")");
   setup.output.trajectory_interval =
       t.get<double>("trajectory_interval", number(at_least(0.0)), defaults.trajectory_interval);
-  // The window must be non-empty: from < to <= strain, hence from < strain.
-  setup.average.from = t.get<double>(
-      "average_from", number(closed_open(0.0, strain), "below run.strain"), strain / 2);
-  setup.average.to = t.get<double>(
-      "average_to",
-      number(open_closed(setup.average.from, strain), "above run.average_from, at most run.strain"),
-      strain);
+  if (!stages.empty()) {  // the run's own window is its last stage's
+    setup.average.from = stages.back().average_from;
+    setup.average.to = stages.back().to;
+  } else {
+    // The window must be non-empty: from < to <= strain, hence from < strain.
+    setup.average.from = t.get<double>(
+        "average_from", number(closed_open(0.0, strain), "below run.strain"), strain / 2);
+    setup.average.to = t.get<double>("average_to",
+                                     number(open_closed(setup.average.from, strain),
+                                            "above run.average_from, at most run.strain"),
+                                     strain);
+  }
   setup.output.contact_strains =
       t.get_numbers("contact_strains", number(closed(0.0, strain), "within [0, run.strain]"));
   setup.output.checkpoint_interval =
@@ -640,11 +756,21 @@ nlohmann::json particles_json(const ParticleSource& source) {
           {"overlap_tolerance", p.overlap_tolerance}};
 }
 
-nlohmann::json control_json(const Control& control) {
-  if (const auto* rate = std::get_if<RateControl>(&control))
-    return {{"mode", std::string(rate_mode_name)}, {"shear_rate", rate->shear_rate}};
-  return {{"mode", std::string(stress_mode_name)},
-          {"shear_stress", std::get<StressControl>(control).shear_stress}};
+nlohmann::json control_json(const Control& control, const ControlProtocol& protocol) {
+  const bool rate = std::holds_alternative<RateControl>(control);
+  const std::string key = rate ? "shear_rate" : "shear_stress";
+  nlohmann::json out = {{"mode", std::string(rate ? rate_mode_name : stress_mode_name)},
+                        {key, control_value(control)}};
+  // With stages, [control]'s value is the first stage's; each stage as laid out, ramps expanded.
+  if (!protocol.empty()) {
+    out["stages"] = nlohmann::json::array();
+    for (const ControlStage& stage : protocol.stages)
+      out["stages"].push_back({{key, control_value(stage.control)},
+                               {"from", stage.from},
+                               {"to", stage.to},
+                               {"average_from", stage.average_from}});
+  }
+  return out;
 }
 
 nlohmann::json terms_json(const std::vector<TermParams>& terms) {
@@ -694,7 +820,9 @@ RunSetup parse_scene(std::string_view text, std::string_view origin,
   RunSetup setup;
   setup.base_directory = base_directory;
   setup.scene.particles = parse_particles(top, base_directory);
-  setup.scene.control = parse_control(top);
+  const ParsedControl control = parse_control(top);
+  setup.scene.control = control.first;
+  setup.protocol = lay_out(control);
   setup.scene.terms = parse_terms(top, source);
   setup.neighbours = parse_neighbours(top);
   setup.integrator = parse_integrator(top);
@@ -726,7 +854,7 @@ nlohmann::json to_json(const RunSetup& setup) {
   const IntegratorSettings& integrator = setup.integrator;
   return {
       {"particles", particles_json(setup.scene.particles)},
-      {"control", control_json(setup.scene.control)},
+      {"control", control_json(setup.scene.control, setup.protocol)},
       {"terms", terms_json(setup.scene.terms)},
       {"neighbours", {{"skin", setup.neighbours.skin}, {"slot_skin", setup.neighbours.slot_skin}}},
       {"integrator",

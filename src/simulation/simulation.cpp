@@ -23,10 +23,9 @@
 #include "thicken/io/flow_curve_file.hpp"
 #include "thicken/io/statistics_json.hpp"
 #include "thicken/rheology/contact_statistics.hpp"
-#include "thicken/rheology/steady_state.hpp"
 #include "thicken/rheology/stress.hpp"
-#include "thicken/rheology/window_viscosity.hpp"
 #include "thicken/scene/initial_configuration.hpp"
+#include "thicken/simulation/window_statistics.hpp"
 
 namespace thicken {
 namespace {
@@ -91,14 +90,15 @@ struct ConfigurationSource {
 
 // One row of timeseries.csv as (column, value); the stress parts and the friction columns depend
 // on the scene's terms (docs/user-guide.md).
+// stage: a protocol's stage that made the row (the column is there only with stages).
 std::vector<std::pair<std::string, double>> timeseries_entries(const Observation& o,
                                                                const IntegratorStatistics& s,
-                                                               double wall_seconds) {
+                                                               double wall_seconds,
+                                                               std::optional<std::size_t> stage) {
   const Mat3& total = o.total_stress;
-  std::vector<std::pair<std::string, double>> e = {{"strain", o.strain},
-                                                   {"time", o.time},
-                                                   {"shear_rate", o.shear_rate},
-                                                   {"sigma_xz", total(kFlow, kGradient)}};
+  std::vector<std::pair<std::string, double>> e = {{"strain", o.strain}, {"time", o.time}};
+  if (stage) e.emplace_back("stage", static_cast<double>(*stage));
+  e.insert(e.end(), {{"shear_rate", o.shear_rate}, {"sigma_xz", total(kFlow, kGradient)}});
   for (const auto& part : o.stress_parts)
     e.emplace_back("sigma_xz_" + part.name, part.stress(kFlow, kGradient));
   e.insert(e.end(), {{"eta_r", relative_viscosity(total, o.shear_rate)},
@@ -150,9 +150,10 @@ std::vector<std::pair<std::string, double>> timeseries_entries(const Observation
   return e;
 }
 
-std::vector<std::string> timeseries_columns(const Observation& o) {
+std::vector<std::string> timeseries_columns(const Observation& o,
+                                            std::optional<std::size_t> stage) {
   std::vector<std::string> c;
-  for (const auto& [name, value] : timeseries_entries(o, {}, 0.0)) c.push_back(name);
+  for (const auto& [name, value] : timeseries_entries(o, {}, 0.0, stage)) c.push_back(name);
   return c;
 }
 
@@ -160,8 +161,8 @@ std::vector<std::string> timeseries_columns(const Observation& o) {
 // table's columns (NaN for one this version no longer writes).
 std::vector<double> timeseries_row_for(const std::vector<std::string>& columns,
                                        const Observation& o, const IntegratorStatistics& s,
-                                       double wall_seconds) {
-  const auto entries = timeseries_entries(o, s, wall_seconds);
+                                       double wall_seconds, std::optional<std::size_t> stage) {
+  const auto entries = timeseries_entries(o, s, wall_seconds, stage);
   std::vector<double> row;
   row.reserve(columns.size());
   for (const auto& column : columns) {
@@ -170,16 +171,6 @@ std::vector<double> timeseries_row_for(const std::vector<std::string>& columns,
     row.push_back(it != entries.end() ? it->second : std::numeric_limits<double>::quiet_NaN());
   }
   return row;
-}
-
-// Columns kept for the window: every observable, and strain and time for the time averages.
-bool is_sampled(const std::string& column) {
-  return column != "steps" && column != "rhs_evals" && column != "wall_seconds";
-}
-
-// Columns summarised as a mean and error.
-bool is_averaged(const std::string& column) {
-  return is_sampled(column) && column != "strain" && column != "time";
 }
 
 }  // namespace
@@ -348,6 +339,11 @@ class Run {
         strain0_(c.run_start_strain),
         t_last_output_(c.last_output_time) {
     start_system();
+    // A protocol goes on in the stage the checkpoint is in (at a stage's end: the next one).
+    if (!setup_.protocol.empty()) {
+      stage_ = setup_.protocol.stage_at(c.configuration.strain - strain0_);
+      system_.set_control(setup_.protocol.stages[stage_].control);
+    }
     y_ = system_.restore(c.dynamics);
     integrator_before_ = c.integrator;
     if (rewrite) {
@@ -417,17 +413,30 @@ class Run {
   IntegratorStatistics statistics() const { return integrator_before_ + integrator_->statistics(); }
   double wall_seconds() const { return wall_before_ + seconds_since(wall0_); }
 
+  // The stage column's value for the next row: the stage shearing now (none without stages).
+  std::optional<std::size_t> row_stage() const {
+    if (setup_.protocol.empty()) return std::nullopt;
+    return stage_;
+  }
+
+  const Control& control() const {
+    return setup_.protocol.empty() ? setup_.scene.control : setup_.protocol.stages[stage_].control;
+  }
+
   void record(const Observation& o) {
-    const auto row = timeseries_row_for(timeseries_->columns(), o, statistics(), wall_seconds());
+    const auto row =
+        timeseries_row_for(timeseries_->columns(), o, statistics(), wall_seconds(), row_stage());
     timeseries_->write_row(row);
-    if (!in_window(o.strain)) return;
+    if (!in_window(o.strain, row_stage())) return;
     for (std::size_t k = 0; k < row.size(); ++k)
       if (is_sampled(timeseries_->columns()[k]))
         window_samples_[timeseries_->columns()[k]].push_back(row[k]);
   }
 
-  bool in_window(double strain) const {
+  // With stages, the run's window is its last stage's, and holds that stage's rows only.
+  bool in_window(double strain, std::optional<std::size_t> stage) const {
     const double done = strain - strain0_;
+    if (stage && *stage + 1 != setup_.protocol.stages.size()) return false;
     return setup_.average.contains(done + 1e-12) || setup_.average.contains(done - 1e-12);
   }
 
@@ -438,12 +447,16 @@ class Run {
     const CsvTable table = read_csv(path);
     const int strain_column = table.column("strain");
     if (strain_column < 0) throw InputError(path.string(), "(no strain column)", "a timeseries");
+    const int stage_column = table.column("stage");
     window_samples_.clear();
     for (std::size_t r = 0; r < table.rows.size(); ++r) {
       std::vector<double> row(table.header.size());
       for (std::size_t k = 0; k < row.size(); ++k)
         row[k] = csv_number(table, path, r, static_cast<int>(k), CsvCell::any_number);
-      if (!in_window(row[static_cast<std::size_t>(strain_column)])) continue;
+      std::optional<std::size_t> stage;
+      if (stage_column >= 0)
+        stage = static_cast<std::size_t>(row[static_cast<std::size_t>(stage_column)]);
+      if (!in_window(row[static_cast<std::size_t>(strain_column)], stage)) continue;
       for (std::size_t k = 0; k < row.size(); ++k)
         if (is_sampled(table.header[k])) window_samples_[table.header[k]].push_back(row[k]);
     }
@@ -466,7 +479,7 @@ class Run {
   void first_output() {
     const double t = integrator_->time();
     const Observation first = system_.observe(t, y_);
-    timeseries_.emplace(dir_ / "timeseries.csv", timeseries_columns(first));
+    timeseries_.emplace(dir_ / "timeseries.csv", timeseries_columns(first, row_stage()));
     record(first);
     maybe_frame(t, y_);
     if (!setup_.output.contact_strains.empty() && setup_.output.contact_strains[0] <= 1e-9) {
@@ -501,15 +514,21 @@ class Run {
           stopped_ = true;
           return;
         }
-        if (k_ <= outputs_ && output_strain(k_ - 1) - strain0_ >= next_checkpoint_ - 1e-9) {
-          // A periodic checkpoint: everything restarts from the output's state, as a resumed
-          // run will; the rest of this step (later outputs, a pending root) is redone.
-          write_checkpoint(t_k, y_, false);
+        const double done = output_strain(k_ - 1) - strain0_;
+        const bool checkpoint_due = k_ <= outputs_ && done >= next_checkpoint_ - 1e-9;
+        const bool stage_ends = stage_ + 1 < setup_.protocol.stages.size() &&
+                                done >= setup_.protocol.stages[stage_].to - 1e-9;
+        if (checkpoint_due || stage_ends) {
+          // A periodic checkpoint, or a protocol's next stage: everything restarts from the
+          // output's state, as a resumed run will; the rest of this step (later outputs, a
+          // pending root) is redone.
+          if (checkpoint_due) write_checkpoint(t_k, y_, false);
+          if (stage_ends) system_.set_control(setup_.protocol.stages[++stage_].control);
           y_ = system_.restart_at(y_);
           integrator_before_ = statistics();
           ++integrator_before_.restarts;
           integrator_ = make_integrator(system_, setup_.integrator, t_k, y_);
-          while (next_checkpoint_ <= output_strain(k_ - 1) - strain0_ + 1e-9)
+          while (next_checkpoint_ <= done + 1e-9)
             next_checkpoint_ += setup_.output.checkpoint_interval;
           restarted = true;
           break;
@@ -545,7 +564,7 @@ class Run {
   // Stress control only: sigma* dt / (eta0 d strain) since the last output beyond the bound,
   // before the next output is reached (sigma0 / eta0 = 1 in code units).
   bool is_jammed(double strain, double t) {
-    const auto* stress = std::get_if<StressControl>(&setup_.scene.control);
+    const auto* stress = std::get_if<StressControl>(&control());
     if (!stress) return false;
     const double elapsed = t - t_last_output_;
     const double sheared = strain - output_strain(k_ - 1);
@@ -669,37 +688,80 @@ class Run {
                      (checkpoint_note.empty() ? "" : "."));
   }
 
-  // Whether the window has the strain, time and stress of at least two samples, one each (a
-  // checkpoint of an older version has no strain and time samples, or fewer).
-  bool window_has_times() const {
-    const auto strain = window_samples_.find("strain"), time = window_samples_.find("time"),
-               sigma = window_samples_.find("sigma_xz");
-    return strain != window_samples_.end() && time != window_samples_.end() &&
-           sigma != window_samples_.end() && strain->second.size() >= 2 &&
-           strain->second.size() == sigma->second.size() &&
-           time->second.size() == sigma->second.size();
+  // Each stage's window samples, read back from timeseries.csv (the run's full record, written
+  // row by row): a stage's rows from its average_from on.
+  std::vector<WindowSamples> stage_samples() const {
+    const auto& stages = setup_.protocol.stages;
+    std::vector<WindowSamples> samples(stages.size());
+    const auto path = dir_ / "timeseries.csv";
+    const CsvTable table = read_csv(path);
+    const int strain_column = table.column("strain"), stage_column = table.column("stage");
+    if (strain_column < 0 || stage_column < 0)
+      throw Error(path.string() + " has no strain or stage column: no stages to summarise");
+    for (std::size_t r = 0; r < table.rows.size(); ++r) {
+      const auto k =
+          static_cast<std::size_t>(csv_number(table, path, r, stage_column, CsvCell::any_number));
+      const double done = csv_number(table, path, r, strain_column, CsvCell::any_number) - strain0_;
+      if (k >= stages.size() || done < stages[k].average_from - 1e-12) continue;
+      for (std::size_t c = 0; c < table.header.size(); ++c)
+        if (is_sampled(table.header[c]))
+          samples[k][table.header[c]].push_back(
+              csv_number(table, path, r, static_cast<int>(c), CsvCell::any_number));
+    }
+    return samples;
   }
 
-  // The window's samples per column, with eta_r and shear_rate per output interval from its
-  // time and strain (rheology/window_viscosity.hpp): averages of those are time averages.
-  std::map<std::string, std::vector<double>> window_series() const {
-    auto series = window_samples_;
-    if (!window_has_times()) return series;
-    const auto& strain = series.at("strain");
-    const auto& time = series.at("time");
-    series["eta_r"] = interval_viscosities(strain, time, series.at("sigma_xz"));
-    series["shear_rate"] = interval_shear_rates(strain, time);
-    return series;
+  std::vector<StageSummary> stage_summaries(double final_strain) const {
+    std::vector<StageSummary> out;
+    const std::vector<WindowSamples> samples = stage_samples();
+    for (std::size_t k = 0; k < samples.size(); ++k) {
+      const ControlStage& stage = setup_.protocol.stages[k];
+      WindowStatistics w = window_statistics(samples[k]);
+      out.push_back({control_value(stage.control), stage.from, stage.to, stage.average_from,
+                     w.samples, final_strain - strain0_ >= stage.to - 1e-9, std::move(w.means),
+                     w.steady, std::move(w.steady_checks)});
+    }
+    return out;
   }
 
-  // Strain over time across the window: the time-averaged rate (NaN without the samples).
-  double window_mean_shear_rate() const {
-    if (!window_has_times()) return std::numeric_limits<double>::quiet_NaN();
-    const auto& strain = window_samples_.at("strain");
-    const auto& time = window_samples_.at("time");
-    const double dt = time.back() - time.front();
-    return dt > 0.0 ? (strain.back() - strain.front()) / dt
-                    : std::numeric_limits<double>::quiet_NaN();
+  // stages.csv: a protocol's flow curve, one row per stage (its value, strains, window, whether
+  // it is complete and steady, then every observable's mean and error).
+  void write_stage_table(const std::vector<StageSummary>& stages) const {
+    std::vector<std::string> observables;
+    for (const std::string& column : timeseries_->columns())
+      if (is_averaged(column)) observables.push_back(column);
+    std::vector<std::string> columns = {"stage",       "control_value", "from",     "to",
+                                        "window_from", "samples",       "complete", "steady"};
+    for (const std::string& o : observables) {
+      columns.push_back(o);
+      columns.push_back(o + "_sem");
+    }
+    const auto path = dir_ / "stages.csv";
+    const auto partial = std::filesystem::path(path.string() + ".partial");
+    {
+      CsvWriter table(partial, columns);
+      for (std::size_t k = 0; k < stages.size(); ++k) {
+        const StageSummary& st = stages[k];
+        std::vector<double> row = {static_cast<double>(k),
+                                   st.control_value,
+                                   st.from,
+                                   st.to,
+                                   st.window_from,
+                                   static_cast<double>(st.window_samples),
+                                   st.complete ? 1.0 : 0.0,
+                                   st.steady ? 1.0 : 0.0};
+        for (const std::string& o : observables) {
+          const auto it = st.means.find(o);
+          row.push_back(it == st.means.end() ? kNotMeasured : it->second.mean);
+          row.push_back(it == st.means.end() ? kNotMeasured : it->second.sem);
+        }
+        table.write_row(row);
+      }
+      table.sync();
+    }
+    std::error_code ec;
+    std::filesystem::rename(partial, path, ec);
+    if (ec) throw Error("cannot write " + path.string() + ": " + ec.message());
   }
 
   RunSummary finish(RunStatus status) {
@@ -717,24 +779,14 @@ class Run {
     s.initial_configuration = initial_report_;
     s.window_from = setup_.average.from;
     s.window_to = setup_.average.to;
-    s.window_samples =
-        window_samples_.count("sigma_xz") ? window_samples_.at("sigma_xz").size() : 0;
-    const auto series = window_series();
-    for (const auto& [column, values] : series) {
-      if (!is_averaged(column)) continue;
-      const MeanWithError m = block_average(values);
-      s.means[column] = {m.mean, m.sem};
-    }
-    if (const double rate = window_mean_shear_rate(); std::isfinite(rate))
-      s.means["shear_rate"].mean = rate;
-    // Steady state (M9): the halves of the window must agree for the viscosity and f.
-    for (const char* column : {"eta_r", "f"}) {
-      const auto it = series.find(column);
-      if (it == series.end()) continue;
-      const SteadyStateCheck c = check_steady_state(it->second);
-      s.steady_checks[column] = {c.first_half.mean, c.second_half.mean, c.drift, c.drift_error,
-                                 c.steady};
-      s.steady = s.steady && c.steady;
+    WindowStatistics window = window_statistics(window_samples_);
+    s.window_samples = window.samples;
+    s.means = std::move(window.means);
+    s.steady = window.steady;
+    s.steady_checks = std::move(window.steady_checks);
+    if (!setup_.protocol.empty() && timeseries_) {
+      s.stages = stage_summaries(final_strain);
+      write_stage_table(s.stages);
     }
     s.solver = statistics();
     s.method = std::string(integration_method_name(setup_.integrator.method));
@@ -776,6 +828,7 @@ class Run {
   double t_last_output_ = 0.0;
   double next_frame_ = 0.0;
   std::size_t next_snapshot_ = 0;
+  std::size_t stage_ = 0;         // a protocol's stage shearing now
   double next_checkpoint_ = 0.0;  // strain since the start of the run
   std::optional<CsvWriter> timeseries_;
   std::ofstream trajectory_;

@@ -41,6 +41,8 @@ class ForceBalance {
                const ForceBalanceSettings& settings);
 
   bool is_stress_controlled() const { return std::holds_alternative<StressControl>(control_); }
+  // A new imposed value of the same mode (a protocol's next stage); the warm starts go.
+  void set_control(const Control& control);
   bool has_pair_resistance() const { return solver_ != nullptr; }
   std::span<const double> translational_drag() const { return drag_translational_; }
 

@@ -113,6 +113,8 @@ class SuspensionDynamics final : public OdeSystem {
   std::size_t strain_index() const { return 3 * particles_.size(); }
   double strain(std::span<const double> y) const { return y[strain_index()]; }
   bool is_stress_controlled() const { return balance_.is_stress_controlled(); }
+  // The next stage of a protocol: a new value of the same mode. Call restart_at after it.
+  void set_control(const Control& control) { balance_.set_control(control); }
 
   // Stress by part, shear rate, contact statistics, largest overlap at (t, y); per-contact
   // records too when want_contacts.

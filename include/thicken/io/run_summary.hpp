@@ -8,6 +8,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -55,6 +56,22 @@ struct JamReport {
   double eta_r_at_least = 0.0;  // infinite if the strain did not advance at all
 };
 
+// One stage of a protocol ([[control.stage]]): its imposed value, its strain and window (from
+// the start of the run), and its window's means and steady-state check, as the run's own.
+struct StageSummary {
+  double control_value = kNotMeasured;
+  double from = 0.0;
+  double to = 0.0;
+  double window_from = 0.0;
+  std::size_t window_samples = 0;
+  bool complete = false;  // the run sheared all of the stage
+  std::map<std::string, WindowMean> means;
+  bool steady = true;
+  std::map<std::string, HalvesCheck> steady_checks;
+
+  double mean(const std::string& column) const;
+};
+
 struct RunSummary {
   RunStatus status = RunStatus::complete;
   std::optional<RunFailureReport> failure;  // status failed
@@ -71,6 +88,8 @@ struct RunSummary {
   bool steady = true;                       // every checked observable's halves agree
   double steady_tolerance_errors = 3.0;
   std::map<std::string, HalvesCheck> steady_checks;  // eta_r and f
+  // A protocol's stages (the run's own window is its last stage's); empty without one.
+  std::vector<StageSummary> stages;
 
   IntegratorStatistics solver;
   std::string method;

@@ -13,6 +13,7 @@
 #include "thicken/io/output_settings.hpp"
 #include "thicken/neighbours/neighbour_list.hpp"
 #include "thicken/rheology/strain_window.hpp"
+#include "thicken/scene/control_protocol.hpp"
 #include "thicken/scene/scene.hpp"
 
 namespace thicken {
@@ -20,6 +21,7 @@ namespace thicken {
 // Everything a scene file says: the physics (Scene) and how to run it.
 struct RunSetup {
   Scene scene;
+  ControlProtocol protocol;  // [[control.stage]]: scene.control is then the first stage's
   NeighbourSettings neighbours;
   IntegratorSettings integrator;
   ForceBalanceSettings force_balance;
