@@ -20,7 +20,10 @@ cmake -S examples/consumer -B "$work/consumer" -DCMAKE_PREFIX_PATH="$work/prefix
 cmake --build "$work/consumer" > /dev/null
 "$work/consumer/consumer" "$work/run-prefix"
 python_check='import thicken; s = thicken.Scene.default(); print("package: import thicken", thicken.__version__, "from", thicken.__file__)'
-if [[ -d "$work/prefix/lib/python3/dist-packages/thicken" ]]; then
+# Where the build made the Python module, both installs must hold it.
+python_built=0
+compgen -G "$build_dir/python/thicken/_thicken*.so" > /dev/null && python_built=1
+if [[ $python_built -eq 1 ]]; then
   (cd "$work" && PYTHONPATH="$work/prefix/lib/python3/dist-packages" /usr/bin/python3 -c "$python_check")
 fi
 
@@ -36,7 +39,7 @@ $sudo dpkg -i "$deb" > /dev/null
 cmake -S examples/consumer -B "$work/consumer-deb" > /dev/null
 cmake --build "$work/consumer-deb" > /dev/null
 "$work/consumer-deb/consumer" "$work/run-deb-consumer"
-if dpkg-deb --contents "$deb" | grep -q "dist-packages/thicken/__init__.py"; then
+if [[ $python_built -eq 1 ]]; then
   (cd "$work" && /usr/bin/python3 -c "$python_check")
 fi
 [[ $was_installed -eq 1 ]] || $sudo dpkg -r thicken > /dev/null
