@@ -25,6 +25,8 @@
 #include "thicken/rheology/contact_statistics.hpp"
 #include "thicken/rheology/stress.hpp"
 #include "thicken/scene/initial_configuration.hpp"
+#include "thicken/simulation/stage_summaries.hpp"
+#include "thicken/simulation/timeseries_row.hpp"
 #include "thicken/simulation/window_statistics.hpp"
 
 namespace thicken {
@@ -87,91 +89,6 @@ struct ConfigurationSource {
     return c;
   }
 };
-
-// One row of timeseries.csv as (column, value); the stress parts and the friction columns depend
-// on the scene's terms (docs/user-guide.md).
-// stage: a protocol's stage that made the row (the column is there only with stages).
-std::vector<std::pair<std::string, double>> timeseries_entries(const Observation& o,
-                                                               const IntegratorStatistics& s,
-                                                               double wall_seconds,
-                                                               std::optional<std::size_t> stage) {
-  const Mat3& total = o.total_stress;
-  std::vector<std::pair<std::string, double>> e = {{"strain", o.strain}, {"time", o.time}};
-  if (stage) e.emplace_back("stage", static_cast<double>(*stage));
-  e.insert(e.end(), {{"shear_rate", o.shear_rate}, {"sigma_xz", total(kFlow, kGradient)}});
-  for (const auto& part : o.stress_parts)
-    e.emplace_back("sigma_xz_" + part.name, part.stress(kFlow, kGradient));
-  e.insert(e.end(), {{"eta_r", relative_viscosity(total, o.shear_rate)},
-                     {"N1", first_normal_stress_difference(total)},
-                     {"N2", second_normal_stress_difference(total)},
-                     {"pressure", pressure(total)},
-                     {"Z", contact_number(o)},
-                     {"contacts", static_cast<double>(o.contacts)}});
-  for (int t = 0; t < 3; ++t)
-    e.emplace_back(std::string("contacts_") + contact_type_name(t),
-                   static_cast<double>(o.contacts_by_type[static_cast<std::size_t>(t)]));
-  if (o.has_friction) {
-    const ContactFractions f = contact_fractions(o);
-    for (int t = 0; t < 3; ++t)
-      e.emplace_back(std::string("frictional_") + contact_type_name(t),
-                     static_cast<double>(o.frictional_by_type[static_cast<std::size_t>(t)]));
-    e.emplace_back("f", f.f);
-    for (int t = 0; t < 3; ++t)
-      e.emplace_back(std::string("f_") + contact_type_name(t),
-                     f.f_by_type[static_cast<std::size_t>(t)]);
-    e.emplace_back("sliding_fraction", f.sliding_fraction);
-  }
-  // By contact type (M9): each pair part's sigma_xz and pressure, with friction the frictional
-  // contacts' share of each (all of the tangential part is theirs), Z_ij and the fabric.
-  for (const TypedStressPart& part : o.typed_stress_parts) {
-    for (int t = 0; t < 3; ++t) {
-      const std::string type = contact_type_name(t);
-      const Mat3& stress = part.by_type[static_cast<std::size_t>(t)];
-      e.emplace_back("sigma_xz_" + part.name + "_" + type, stress(kFlow, kGradient));
-      e.emplace_back("pressure_" + part.name + "_" + type, pressure(stress));
-      if (!o.has_friction || part.wholly_frictional) continue;
-      const Mat3& fs = part.frictional[static_cast<std::size_t>(t)];
-      e.emplace_back("sigma_xz_" + part.name + "_frictional_" + type, fs(kFlow, kGradient));
-      e.emplace_back("pressure_" + part.name + "_frictional_" + type, pressure(fs));
-    }
-  }
-  for (int t = 0; t < 3; ++t) {
-    const std::size_t k = static_cast<std::size_t>(t);
-    e.emplace_back(std::string("Z_") + contact_type_name(t),
-                   o.particles ? 2.0 * static_cast<double>(o.contacts_by_type[k]) /
-                                     static_cast<double>(o.particles)
-                               : 0.0);
-    e.emplace_back(std::string("fabric_xz_") + contact_type_name(t), o.fabric_xz[k]);
-  }
-  e.insert(e.end(), {{"largest_overlap", o.largest_overlap},
-                     {"steps", static_cast<double>(s.steps)},
-                     {"rhs_evals", static_cast<double>(s.rhs_evals)},
-                     {"wall_seconds", wall_seconds}});
-  return e;
-}
-
-std::vector<std::string> timeseries_columns(const Observation& o,
-                                            std::optional<std::size_t> stage) {
-  std::vector<std::string> c;
-  for (const auto& [name, value] : timeseries_entries(o, {}, 0.0, stage)) c.push_back(name);
-  return c;
-}
-
-// The row for a table's columns: a run resumed from a checkpoint of an older version keeps its
-// table's columns (NaN for one this version no longer writes).
-std::vector<double> timeseries_row_for(const std::vector<std::string>& columns,
-                                       const Observation& o, const IntegratorStatistics& s,
-                                       double wall_seconds, std::optional<std::size_t> stage) {
-  const auto entries = timeseries_entries(o, s, wall_seconds, stage);
-  std::vector<double> row;
-  row.reserve(columns.size());
-  for (const auto& column : columns) {
-    const auto it = std::find_if(entries.begin(), entries.end(),
-                                 [&](const auto& entry) { return entry.first == column; });
-    row.push_back(it != entries.end() ? it->second : std::numeric_limits<double>::quiet_NaN());
-  }
-  return row;
-}
 
 }  // namespace
 
@@ -688,82 +605,6 @@ class Run {
                      (checkpoint_note.empty() ? "" : "."));
   }
 
-  // Each stage's window samples, read back from timeseries.csv (the run's full record, written
-  // row by row): a stage's rows from its average_from on.
-  std::vector<WindowSamples> stage_samples() const {
-    const auto& stages = setup_.protocol.stages;
-    std::vector<WindowSamples> samples(stages.size());
-    const auto path = dir_ / "timeseries.csv";
-    const CsvTable table = read_csv(path);
-    const int strain_column = table.column("strain"), stage_column = table.column("stage");
-    if (strain_column < 0 || stage_column < 0)
-      throw Error(path.string() + " has no strain or stage column: no stages to summarise");
-    for (std::size_t r = 0; r < table.rows.size(); ++r) {
-      const auto k =
-          static_cast<std::size_t>(csv_number(table, path, r, stage_column, CsvCell::any_number));
-      const double done = csv_number(table, path, r, strain_column, CsvCell::any_number) - strain0_;
-      if (k >= stages.size() || done < stages[k].average_from - 1e-12) continue;
-      for (std::size_t c = 0; c < table.header.size(); ++c)
-        if (is_sampled(table.header[c]))
-          samples[k][table.header[c]].push_back(
-              csv_number(table, path, r, static_cast<int>(c), CsvCell::any_number));
-    }
-    return samples;
-  }
-
-  std::vector<StageSummary> stage_summaries(double final_strain) const {
-    std::vector<StageSummary> out;
-    const std::vector<WindowSamples> samples = stage_samples();
-    for (std::size_t k = 0; k < samples.size(); ++k) {
-      const ControlStage& stage = setup_.protocol.stages[k];
-      WindowStatistics w = window_statistics(samples[k]);
-      out.push_back({control_value(stage.control), stage.from, stage.to, stage.average_from,
-                     w.samples, final_strain - strain0_ >= stage.to - 1e-9, std::move(w.means),
-                     w.steady, std::move(w.steady_checks)});
-    }
-    return out;
-  }
-
-  // stages.csv: a protocol's flow curve, one row per stage (its value, strains, window, whether
-  // it is complete and steady, then every observable's mean and error).
-  void write_stage_table(const std::vector<StageSummary>& stages) const {
-    std::vector<std::string> observables;
-    for (const std::string& column : timeseries_->columns())
-      if (is_averaged(column)) observables.push_back(column);
-    std::vector<std::string> columns = {"stage",       "control_value", "from",     "to",
-                                        "window_from", "samples",       "complete", "steady"};
-    for (const std::string& o : observables) {
-      columns.push_back(o);
-      columns.push_back(o + "_sem");
-    }
-    const auto path = dir_ / "stages.csv";
-    const auto partial = std::filesystem::path(path.string() + ".partial");
-    {
-      CsvWriter table(partial, columns);
-      for (std::size_t k = 0; k < stages.size(); ++k) {
-        const StageSummary& st = stages[k];
-        std::vector<double> row = {static_cast<double>(k),
-                                   st.control_value,
-                                   st.from,
-                                   st.to,
-                                   st.window_from,
-                                   static_cast<double>(st.window_samples),
-                                   st.complete ? 1.0 : 0.0,
-                                   st.steady ? 1.0 : 0.0};
-        for (const std::string& o : observables) {
-          const auto it = st.means.find(o);
-          row.push_back(it == st.means.end() ? kNotMeasured : it->second.mean);
-          row.push_back(it == st.means.end() ? kNotMeasured : it->second.sem);
-        }
-        table.write_row(row);
-      }
-      table.sync();
-    }
-    std::error_code ec;
-    std::filesystem::rename(partial, path, ec);
-    if (ec) throw Error("cannot write " + path.string() + ": " + ec.message());
-  }
-
   RunSummary finish(RunStatus status) {
     const double final_strain = status == RunStatus::complete ? system_.strain(y_)
                                 : good_y_.empty()             ? strain0_
@@ -785,8 +626,9 @@ class Run {
     s.steady = window.steady;
     s.steady_checks = std::move(window.steady_checks);
     if (!setup_.protocol.empty() && timeseries_) {
-      s.stages = stage_summaries(final_strain);
-      write_stage_table(s.stages);
+      s.stages = stage_summaries(setup_.protocol, dir_ / "timeseries.csv", strain0_,
+                                 final_strain - strain0_);
+      write_stage_table(dir_ / "stages.csv", timeseries_->columns(), s.stages);
     }
     s.solver = statistics();
     s.method = std::string(integration_method_name(setup_.integrator.method));
