@@ -143,9 +143,12 @@ int analyze_command(const AnalyzeArguments& args) {
   table << "xi,phi,points,eta_0,eta_m,phi_0,phi_0_error,phi_m,phi_m_error,low_plateau,"
            "high_plateau,f_inf_11,f_inf_12,f_inf_22,kappa_11,kappa_11_error,kappa_12,"
            "kappa_12_error,kappa_22,kappa_22_error,delta_11,delta_11_error,delta_12,"
-           "delta_12_error,delta_22,delta_22_error,rms_log_error_wc,rms_log_error_extended\n";
+           "delta_12_error,delta_22,delta_22_error,rms_log_error_wc,rms_log_error_extended,"
+           "kappa_predicted_11,kappa_predicted_11_error,kappa_predicted_12,"
+           "kappa_predicted_12_error,kappa_predicted_22,kappa_predicted_22_error,"
+           "rms_log_error_predicted\n";
   predictions << "xi,phi,sigma,eta_r,eta_r_sem,f,f_11,f_12,f_22,phi_jamming_wc,eta_wc,f_poly,"
-                 "eta_extended\n";
+                 "eta_extended,eta_extended_predicted\n";
   std::cout << std::setprecision(4);
   for (const auto& [key, group] : by_composition(points)) {
     if (group.size() < 2) {
@@ -171,7 +174,10 @@ int analyze_command(const AnalyzeArguments& args) {
                    {"delta", by_type(fit.delta)},
                    {"delta_error", by_type(fit.delta_error)},
                    {"rms_log_error_wc", number(fit.rms_log_error_wc)},
-                   {"rms_log_error_extended", number(fit.rms_log_error_extended)}});
+                   {"rms_log_error_extended", number(fit.rms_log_error_extended)},
+                   {"kappa_predicted", by_type(fit.kappa_predicted)},
+                   {"kappa_predicted_error", by_type(fit.kappa_predicted_error)},
+                   {"rms_log_error_predicted", number(fit.rms_log_error_predicted)}});
     table << cell(fit.xi) << ',' << cell(fit.phi) << ',' << fit.points.size() << ','
           << cell(fit.eta_0) << ',' << cell(fit.eta_m) << ',' << cell(fit.phi_0) << ','
           << cell(fit.phi_0_error) << ',' << cell(fit.phi_m) << ',' << cell(fit.phi_m_error) << ','
@@ -182,14 +188,18 @@ int analyze_command(const AnalyzeArguments& args) {
       table << ',' << cell(fit.kappa[t]) << ',' << cell(fit.kappa_error[t]);
     for (std::size_t t = 0; t < 3; ++t)
       table << ',' << cell(fit.delta[t]) << ',' << cell(fit.delta_error[t]);
-    table << ',' << cell(fit.rms_log_error_wc) << ',' << cell(fit.rms_log_error_extended) << '\n';
+    table << ',' << cell(fit.rms_log_error_wc) << ',' << cell(fit.rms_log_error_extended);
+    for (std::size_t t = 0; t < 3; ++t)
+      table << ',' << cell(fit.kappa_predicted[t]) << ',' << cell(fit.kappa_predicted_error[t]);
+    table << ',' << cell(fit.rms_log_error_predicted) << '\n';
     for (std::size_t k = 0; k < fit.points.size(); ++k) {
       const auto& p = fit.points[k];
       predictions << cell(p.xi) << ',' << cell(p.phi) << ',' << cell(p.sigma) << ','
                   << cell(p.eta_r) << ',' << cell(p.eta_r_sem) << ',' << cell(p.f) << ','
                   << cell(p.f_ij[0]) << ',' << cell(p.f_ij[1]) << ',' << cell(p.f_ij[2]) << ','
                   << cell(fit.phi_jamming_wc[k]) << ',' << cell(fit.eta_wc[k]) << ','
-                  << cell(fit.f_poly[k]) << ',' << cell(fit.eta_extended[k]) << '\n';
+                  << cell(fit.f_poly[k]) << ',' << cell(fit.eta_extended[k]) << ','
+                  << cell(fit.eta_extended_predicted[k]) << '\n';
     }
     std::cout << "xi = " << fit.xi << ", phi = " << fit.phi << " (" << fit.points.size()
               << " stresses): eta_0 = " << fit.eta_0 << ", eta_m = " << fit.eta_m
@@ -198,6 +208,12 @@ int analyze_command(const AnalyzeArguments& args) {
               << fit.kappa[1] << ", " << fit.kappa[2] << "), Delta = (" << fit.delta[0] << ", "
               << fit.delta[1] << ", " << fit.delta[2] << "), rms log error WC "
               << fit.rms_log_error_wc << ", extended " << fit.rms_log_error_extended << '\n';
+    if (std::isfinite(fit.kappa_predicted[0]))
+      std::cout << "  predicted kappa (shares of the frictional contact stress at the highest "
+                   "stress) = ("
+                << fit.kappa_predicted[0] << ", " << fit.kappa_predicted[1] << ", "
+                << fit.kappa_predicted[2] << "), rms log error " << fit.rms_log_error_predicted
+                << '\n';
     if (!fit.low_plateau_reached || !fit.high_plateau_reached)
       std::cout << "  warning: the " << (!fit.low_plateau_reached ? "low" : "high")
                 << "-stress plateau is not reached (end points differ by more than 10%)\n";

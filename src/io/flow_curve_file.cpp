@@ -170,6 +170,13 @@ std::vector<FlowCurvePoint> parse_flow_curve(std::string_view text,
     for (std::size_t k = 0; k < 3; ++k) {
       p.f_ij[k] = optional(types[k]);
       p.f_ij_sem[k] = optional(std::string(types[k]) + "_sem");
+      // The frictional contacts' stress of the type: their normal part and all the tangential.
+      const std::string type = std::string(types[k]).substr(2);
+      const std::string normal = "sigma_xz_contact_normal_frictional_" + type;
+      const std::string tangential = "sigma_xz_contact_tangential_" + type;
+      p.frictional_stress[k] = optional(normal) + optional(tangential);
+      p.frictional_stress_sem[k] =
+          std::hypot(optional(normal + "_sem"), optional(tangential + "_sem"));
     }
     const auto check = [&](const char* column, double value, bool ok, const char* allowed) {
       if (!ok)

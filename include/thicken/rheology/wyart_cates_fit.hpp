@@ -7,6 +7,9 @@
 //   extended   f_ij^inf = f_ij at the highest stress; kappa_ij >= 0 with sum 1 fitted by least
 //              squares on log eta_r (a grid on the simplex, refined twice; the paper fits by eye);
 //              Delta_ij = kappa_ij / f_ij^inf.
+//   predicted  kappa_ij as each type's share of the frictional contacts' contact stress
+//              (sigma_xz, normal and tangential) at the highest stress, with the extended
+//              model's error under those weights: a weight from the forces, not fitted.
 // Uncertainties: a parametric bootstrap that redraws every eta_r (log-normal) and f_ij (normal)
 // from its mean and standard error and refits everything.
 #include <cstdint>
@@ -34,11 +37,15 @@ struct WyartCatesFit {
   ByContactType f_infinity{};
   ByContactType kappa{}, kappa_error{};  // 0 for types absent at high stress
   ByContactType delta{}, delta_error{};  // NaN for types absent at high stress
+  // NaN without the flow curve's contact-stress columns (or no frictional stress at all).
+  ByContactType kappa_predicted{}, kappa_predicted_error{};
   // Per point, in increasing stress order.
   std::vector<FlowCurvePoint> points;
   std::vector<double> phi_jamming_wc, eta_wc;                   // from f (Eq. 2, Eq. 1)
   std::vector<double> f_poly, eta_extended;                     // from f_poly (Eq. 5, 4, 1)
+  std::vector<double> eta_extended_predicted;                   // the same with kappa_predicted
   double rms_log_error_wc = 0.0, rms_log_error_extended = 0.0;  // over finite predictions
+  double rms_log_error_predicted = 0.0;
 };
 
 // points: one composition and volume fraction, at least 2 stresses (any order).
@@ -48,6 +55,13 @@ WyartCatesFit fit_wyart_cates(std::span<const FlowCurvePoint> points,
 // The best kappa on the simplex (sum 1, >= 0) for given data; types with f_infinity = 0 get 0.
 ByContactType fit_kappa(std::span<const FlowCurvePoint> points, double phi_0, double phi_m,
                         const ByContactType& f_infinity);
+
+// Each type's share of a point's frictional contact stress, with its error propagated from the
+// parts' (independent) errors; NaN where the point has none.
+struct StressShares {
+  ByContactType share{}, error{};
+};
+StressShares frictional_stress_shares(const FlowCurvePoint& p);
 
 // The paper's experimental mode: measured flow curves (sigma in Pa, eta_r) at known phi, each
 // with a simulated f(sigma / sigma0) of the same composition. sigma0 is fitted globally, phi_0

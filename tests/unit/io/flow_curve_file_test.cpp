@@ -23,6 +23,21 @@ TEST(FlowCurveFile, ParsesTheRequiredColumnsAndSkipsComments) {
   EXPECT_EQ(points[0].f_sem, 0.0);  // optional column absent
 }
 
+TEST(FlowCurveFile, ReadsTheFrictionalContactStressOfEachType) {
+  // Normal part of the frictional contacts plus the tangential part, errors in quadrature.
+  const std::string text =
+      "sigma,xi,phi,eta_r,f,sigma_xz_contact_normal_frictional_11,"
+      "sigma_xz_contact_normal_frictional_11_sem,sigma_xz_contact_tangential_11,"
+      "sigma_xz_contact_tangential_11_sem,sigma_xz_contact_normal_frictional_22\n"
+      "10,0.2,0.53,60,0.9,3,0.3,1,0.4,2\n";
+  const auto points = parse_flow_curve(text, "flowcurve.csv");
+  ASSERT_EQ(points.size(), 1u);
+  EXPECT_EQ(points[0].frictional_stress[0], 4.0);
+  EXPECT_NEAR(points[0].frictional_stress_sem[0], 0.5, 1e-15);
+  EXPECT_EQ(points[0].frictional_stress[1], 0.0);  // no columns of type 12
+  EXPECT_EQ(points[0].frictional_stress[2], 2.0);
+}
+
 // Found by review while writing the fuzz target: from_chars reads "nan" and "inf",
 // which passed as numbers; a NaN xi or phi then broke the ordered maps of the analysis.
 TEST(FlowCurveFile, NanAndInfinityAreRefusedWithTheirLineAndColumn) {

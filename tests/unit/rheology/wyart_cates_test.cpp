@@ -98,6 +98,58 @@ TEST(WyartCatesFit, DataMadeByPlainWyartCatesGiveDeltaOne) {
   EXPECT_LT(fit.rms_log_error_wc, 1e-3);
 }
 
+TEST(WyartCatesFit, StressSharesAreTheFrictionalStressOfEachTypeOverTheirSum) {
+  FlowCurvePoint p;
+  p.frictional_stress = {1.0, 2.0, 1.0};
+  p.frictional_stress_sem = {0.1, 0.2, 0.0};
+  const StressShares s = frictional_stress_shares(p);
+  EXPECT_NEAR(s.share[0], 0.25, 1e-15);
+  EXPECT_NEAR(s.share[1], 0.5, 1e-15);
+  EXPECT_NEAR(s.share[2], 0.25, 1e-15);
+  // The propagated error against central differences of the share in each part.
+  for (std::size_t t = 0; t < 3; ++t) {
+    double variance = 0.0;
+    for (std::size_t u = 0; u < 3; ++u) {
+      FlowCurvePoint up = p, down = p;
+      const double h = 1e-6;
+      up.frictional_stress[u] += h;
+      down.frictional_stress[u] -= h;
+      const double d =
+          (frictional_stress_shares(up).share[t] - frictional_stress_shares(down).share[t]) /
+          (2 * h);
+      variance += d * d * p.frictional_stress_sem[u] * p.frictional_stress_sem[u];
+    }
+    EXPECT_NEAR(s.error[t], std::sqrt(variance), 1e-8) << "type " << t;
+  }
+  // No frictional stress (a table without the columns): no shares.
+  EXPECT_TRUE(std::isnan(frictional_stress_shares(FlowCurvePoint{}).share[0]));
+}
+
+TEST(WyartCatesFit, PredictedKappaIsTheHighStressShareAndScoresTheExtendedModel) {
+  const ByContactType f_inf{0.15, 0.45, 0.40};
+  const ByContactType kappa{0.6, 0.3, 0.1};
+  auto points = synthetic_curve(f_inf, kappa, 0.62, 0.56, 0.0, 1);
+  WyartCatesFitSettings s;
+  s.bootstrap_samples = 0;
+  // Stress shares that are the model's own weights: the prediction is the fit, and scores as
+  // well; other shares (plain WC's, kappa = f_inf) score worse.
+  points.back().frictional_stress = {0.6 * 50, 0.3 * 50, 0.1 * 50};
+  WyartCatesFit fit = fit_wyart_cates(points, s);
+  for (std::size_t t = 0; t < 3; ++t) EXPECT_NEAR(fit.kappa_predicted[t], kappa[t], 1e-12);
+  EXPECT_LT(fit.rms_log_error_predicted, 1e-3);
+  EXPECT_NEAR(fit.rms_log_error_predicted, fit.rms_log_error_extended, 1e-3);
+  ASSERT_EQ(fit.eta_extended_predicted.size(), points.size());
+  points.back().frictional_stress = {0.15, 0.45, 0.40};
+  fit = fit_wyart_cates(points, s);
+  EXPECT_NEAR(fit.rms_log_error_predicted, fit.rms_log_error_wc, 1e-9);
+  EXPECT_GT(fit.rms_log_error_predicted, 10 * fit.rms_log_error_extended);
+  // Without the columns: no prediction.
+  points.back().frictional_stress = {};
+  fit = fit_wyart_cates(points, s);
+  EXPECT_TRUE(std::isnan(fit.kappa_predicted[1]));
+  EXPECT_TRUE(std::isnan(fit.rms_log_error_predicted));
+}
+
 TEST(WyartCatesFit, OneSpeciesHasOnlyItsOwnContactType) {
   const ByContactType f_inf{0.0, 0.0, 1.0};
   const auto points = synthetic_curve(f_inf, f_inf, 0.64, 0.58, 0.0, 1);
