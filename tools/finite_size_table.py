@@ -13,9 +13,10 @@ for the measured viscosity (phi_m on the plateau). Prints a markdown table and w
 import argparse
 import csv
 import json
-import math
 import re
 from pathlib import Path
+
+from seed_statistics import combine, jamming_fraction, mean_sem
 
 ROOT = Path(__file__).resolve().parent.parent
 PHI = 0.53
@@ -43,22 +44,6 @@ def runs():
     return out
 
 
-def mean_sem(summary, key):
-    entry = summary.get(key) or {}
-    return entry.get("mean"), entry.get("sem") or 0.0
-
-
-def combine(values):
-    """Mean of the seeds' means; its error from theirs (and their scatter when larger)."""
-    means = [m for m, _ in values]
-    mean = sum(means) / len(means)
-    own = math.sqrt(sum(e * e for _, e in values)) / len(values)
-    if len(values) > 1:
-        scatter = math.sqrt(sum((m - mean) ** 2 for m in means) / (len(means) - 1) / len(means))
-        own = max(own, scatter)
-    return mean, own
-
-
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--out", default=str(ROOT / "docs" / "data" / "finite_size_xi1.csv"))
@@ -71,8 +56,7 @@ def main():
         eta, eta_sem = combine([mean_sem(s, "eta_r") for s in summaries])
         f, f_sem = combine([mean_sem(s, "f") for s in summaries])
         z, z_sem = combine([mean_sem(s, "Z") for s in summaries])
-        phi_j = PHI / (1.0 - eta ** -0.5)
-        phi_j_sem = PHI * 0.5 * eta ** -1.5 / (1.0 - eta ** -0.5) ** 2 * eta_sem
+        phi_j, phi_j_sem = jamming_fraction(PHI, eta, eta_sem)
         rows.append({"sigma": stress, "N": n, "seeds": len(summaries), "eta_r": eta,
                      "eta_r_sem": eta_sem, "f": f, "f_sem": f_sem, "Z": z, "Z_sem": z_sem,
                      "phi_J": phi_j, "phi_J_sem": phi_j_sem})

@@ -10,7 +10,10 @@ Writes PNG and SVG files into SWEEP_DIR/figures (or --out):
   contact_fractions  f(sigma) for every xi, and f_11, f_12, f_22 per xi             [Figs. 4a, 7a]
   jamming_fraction   phi_J^WC(sigma) from f (Eq. 2)                                 [Fig. 4b]
   wc_predictions     data against WC and extended-WC predictions per xi             [Figs. 4d, 6, 7c]
-  kappa_delta        kappa_ij, f_ij^inf and Delta_ij against xi                     [Figs. 8, 9]
+  kappa_delta        kappa_ij (fitted, and predicted from the forces), f_ij^inf and Delta_ij
+                     against xi                                                     [Figs. 8, 9]
+  contact_types      per xi: each type's share of the frictional contact stress, and its
+                     fabric anisotropy, against sigma (with the contact-type columns)
 Needs Debian's python3-matplotlib and numpy; it reads through the package's pure-Python readers
 (python/thicken/results.py), so no build is needed.
 """
@@ -145,18 +148,28 @@ def plot_predictions(pred_groups, out):
     save(fig, out, "wc_predictions")
 
 
+def by_type_values(analysis, key, t, missing):
+    return [a[key][t] if key in a and a[key][t] is not None else missing for a in analysis]
+
+
 def plot_kappa_delta(analysis, out):
     xs = [a["xi"] for a in analysis]
     fig, axes = plt.subplots(1, 3, figsize=(11, 3.4))
     for t in TYPES:
         for ax, key in zip(axes, ("kappa", "f_infinity", "delta")):
-            ys = [a[key][t] if a[key][t] is not None else math.nan for a in analysis]
-            err_key = key + "_error"
-            es = [a[err_key][t] if err_key in a and a[err_key][t] is not None else 0.0
-                  for a in analysis]
+            ys = by_type_values(analysis, key, t, math.nan)
+            es = by_type_values(analysis, key + "_error", t, 0.0)
             ax.errorbar(xs, ys, yerr=es, marker="s", capsize=2, color=TYPE_COLOURS[t],
                         label=t)
-    axes[0].set(xlabel="xi", ylabel="kappa_ij", title="Fitted weights (Fig. 8a)")
+        # The weights predicted from the forces (thicken analyze: each type's share of the
+        # frictional contact stress at the highest stress), beside the fitted ones.
+        predicted = by_type_values(analysis, "kappa_predicted", t, math.nan)
+        if any(not math.isnan(v) for v in predicted):
+            axes[0].errorbar(xs, predicted,
+                             yerr=by_type_values(analysis, "kappa_predicted_error", t, 0.0),
+                             marker="o", mfc="none", ls="--", capsize=2, color=TYPE_COLOURS[t],
+                             label=f"{t} predicted")
+    axes[0].set(xlabel="xi", ylabel="kappa_ij", title="Fitted (squares), predicted (circles)")
     axes[1].set(xlabel="xi", ylabel="f_ij^inf", title="WC weights (Fig. 8b)")
     axes[2].set(xlabel="xi", ylabel="Delta_ij = kappa_ij / f_ij^inf", yscale="log",
                 title="Per-contact weight (Fig. 9)")
@@ -164,6 +177,29 @@ def plot_kappa_delta(analysis, out):
     for ax in axes:
         ax.legend(fontsize=7)
     save(fig, out, "kappa_delta")
+
+
+def plot_contact_types(groups, out):
+    """Per composition: each type's share of the frictional contacts' contact stress, and each
+    type's fabric anisotropy, against the stress."""
+    fig, axes = plt.subplots(2, len(groups), figsize=(2.6 * len(groups) + 1, 5.2), squeeze=False,
+                             sharex=True)
+    for k, (xi, rows) in enumerate(groups.items()):
+        sigma = [r["sigma"] for r in rows]
+        total = [sum(r.get(f"sigma_xz_contact_normal_frictional_{t}", 0.0) +
+                     r.get(f"sigma_xz_contact_tangential_{t}", 0.0) for t in TYPES) for r in rows]
+        for t in TYPES:
+            share = [(r.get(f"sigma_xz_contact_normal_frictional_{t}", 0.0) +
+                      r.get(f"sigma_xz_contact_tangential_{t}", 0.0)) / s if s > 0 else math.nan
+                     for r, s in zip(rows, total)]
+            axes[0][k].plot(sigma, share, marker="o", ms=4, color=TYPE_COLOURS[t], label=t)
+            errorbars(axes[1][k], rows, f"fabric_xz_{t}", color=TYPE_COLOURS[t], label=t)
+        axes[0][k].set(xscale="log", ylim=(-0.05, 1.05), title=f"xi = {xi:g}")
+        axes[1][k].set(xscale="log", xlabel="sigma / sigma0")
+    axes[0][0].set_ylabel("share of frictional contact stress")
+    axes[1][0].set_ylabel("fabric <n_x n_z>")
+    axes[0][0].legend(fontsize=7)
+    save(fig, out, "contact_types")
 
 
 def main():
@@ -181,6 +217,9 @@ def main():
     plot_flow_curves(groups, args.alpha, out)
     if any(not math.isnan(r.get("f", math.nan)) for g in groups.values() for r in g):
         plot_contact_fractions(groups, out)
+    if any("fabric_xz_11" in r and not math.isnan(r["fabric_xz_11"])
+           for g in groups.values() for r in g):
+        plot_contact_types(groups, out)
     pred = os.path.join(args.sweep_dir, "predictions.csv")
     if os.path.exists(pred):
         plot_predictions(by_xi(read_csv(pred)), out)

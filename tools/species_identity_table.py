@@ -20,6 +20,8 @@ import json
 import math
 from pathlib import Path
 
+from seed_statistics import mean_sem
+
 ROOT = Path(__file__).resolve().parent.parent
 ALPHA = 0.25
 XI0 = ROOT / "results" / "species_scaling" / "xi0" / "runs"
@@ -36,11 +38,6 @@ def complete_runs(directory):
             if s.get("status") == "complete":
                 out[float(r.name[len("stress"):])] = s
     return out
-
-
-def mean_sem(summary, key):
-    entry = summary.get(key) or {}
-    return entry.get("mean"), entry.get("sem") or 0.0
 
 
 def main():

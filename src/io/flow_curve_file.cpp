@@ -42,7 +42,9 @@ const std::vector<std::string>& flow_curve_observables() {
       "Z_11", "Z_12", "Z_22", "sigma_xz_contact_normal_frictional_11",
       "sigma_xz_contact_normal_frictional_12", "sigma_xz_contact_normal_frictional_22",
       "sigma_xz_contact_tangential_11", "sigma_xz_contact_tangential_12",
-      "sigma_xz_contact_tangential_22"};
+      "sigma_xz_contact_tangential_22",
+      // and the fabric anisotropy <n_x n_z> of each type's contacts.
+      "fabric_xz_11", "fabric_xz_12", "fabric_xz_22"};
   return names;
 }
 
