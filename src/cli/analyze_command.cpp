@@ -146,7 +146,10 @@ int analyze_command(const AnalyzeArguments& args) {
            "delta_12_error,delta_22,delta_22_error,rms_log_error_wc,rms_log_error_extended,"
            "kappa_predicted_11,kappa_predicted_11_error,kappa_predicted_12,"
            "kappa_predicted_12_error,kappa_predicted_22,kappa_predicted_22_error,"
-           "rms_log_error_predicted\n";
+           "rms_log_error_predicted,kappa_predicted_pressure_11,"
+           "kappa_predicted_pressure_11_error,kappa_predicted_pressure_12,"
+           "kappa_predicted_pressure_12_error,kappa_predicted_pressure_22,"
+           "kappa_predicted_pressure_22_error,rms_log_error_predicted_pressure\n";
   predictions << "xi,phi,sigma,eta_r,eta_r_sem,f,f_11,f_12,f_22,phi_jamming_wc,eta_wc,f_poly,"
                  "eta_extended,eta_extended_predicted\n";
   std::cout << std::setprecision(4);
@@ -157,27 +160,31 @@ int analyze_command(const AnalyzeArguments& args) {
       continue;
     }
     const WyartCatesFit fit = fit_wyart_cates(group, settings);
-    all.push_back({{"xi", fit.xi},
-                   {"phi", fit.phi},
-                   {"points", fit.points.size()},
-                   {"eta_0", fit.eta_0},
-                   {"eta_m", fit.eta_m},
-                   {"phi_0", number(fit.phi_0)},
-                   {"phi_0_error", number(fit.phi_0_error)},
-                   {"phi_m", number(fit.phi_m)},
-                   {"phi_m_error", number(fit.phi_m_error)},
-                   {"low_plateau_reached", fit.low_plateau_reached},
-                   {"high_plateau_reached", fit.high_plateau_reached},
-                   {"f_infinity", by_type(fit.f_infinity)},
-                   {"kappa", by_type(fit.kappa)},
-                   {"kappa_error", by_type(fit.kappa_error)},
-                   {"delta", by_type(fit.delta)},
-                   {"delta_error", by_type(fit.delta_error)},
-                   {"rms_log_error_wc", number(fit.rms_log_error_wc)},
-                   {"rms_log_error_extended", number(fit.rms_log_error_extended)},
-                   {"kappa_predicted", by_type(fit.kappa_predicted)},
-                   {"kappa_predicted_error", by_type(fit.kappa_predicted_error)},
-                   {"rms_log_error_predicted", number(fit.rms_log_error_predicted)}});
+    all.push_back(
+        {{"xi", fit.xi},
+         {"phi", fit.phi},
+         {"points", fit.points.size()},
+         {"eta_0", fit.eta_0},
+         {"eta_m", fit.eta_m},
+         {"phi_0", number(fit.phi_0)},
+         {"phi_0_error", number(fit.phi_0_error)},
+         {"phi_m", number(fit.phi_m)},
+         {"phi_m_error", number(fit.phi_m_error)},
+         {"low_plateau_reached", fit.low_plateau_reached},
+         {"high_plateau_reached", fit.high_plateau_reached},
+         {"f_infinity", by_type(fit.f_infinity)},
+         {"kappa", by_type(fit.kappa)},
+         {"kappa_error", by_type(fit.kappa_error)},
+         {"delta", by_type(fit.delta)},
+         {"delta_error", by_type(fit.delta_error)},
+         {"rms_log_error_wc", number(fit.rms_log_error_wc)},
+         {"rms_log_error_extended", number(fit.rms_log_error_extended)},
+         {"kappa_predicted", by_type(fit.kappa_predicted)},
+         {"kappa_predicted_error", by_type(fit.kappa_predicted_error)},
+         {"rms_log_error_predicted", number(fit.rms_log_error_predicted)},
+         {"kappa_predicted_pressure", by_type(fit.kappa_predicted_pressure)},
+         {"kappa_predicted_pressure_error", by_type(fit.kappa_predicted_pressure_error)},
+         {"rms_log_error_predicted_pressure", number(fit.rms_log_error_predicted_pressure)}});
     table << cell(fit.xi) << ',' << cell(fit.phi) << ',' << fit.points.size() << ','
           << cell(fit.eta_0) << ',' << cell(fit.eta_m) << ',' << cell(fit.phi_0) << ','
           << cell(fit.phi_0_error) << ',' << cell(fit.phi_m) << ',' << cell(fit.phi_m_error) << ','
@@ -191,7 +198,11 @@ int analyze_command(const AnalyzeArguments& args) {
     table << ',' << cell(fit.rms_log_error_wc) << ',' << cell(fit.rms_log_error_extended);
     for (std::size_t t = 0; t < 3; ++t)
       table << ',' << cell(fit.kappa_predicted[t]) << ',' << cell(fit.kappa_predicted_error[t]);
-    table << ',' << cell(fit.rms_log_error_predicted) << '\n';
+    table << ',' << cell(fit.rms_log_error_predicted);
+    for (std::size_t t = 0; t < 3; ++t)
+      table << ',' << cell(fit.kappa_predicted_pressure[t]) << ','
+            << cell(fit.kappa_predicted_pressure_error[t]);
+    table << ',' << cell(fit.rms_log_error_predicted_pressure) << '\n';
     for (std::size_t k = 0; k < fit.points.size(); ++k) {
       const auto& p = fit.points[k];
       predictions << cell(p.xi) << ',' << cell(p.phi) << ',' << cell(p.sigma) << ','
@@ -213,7 +224,9 @@ int analyze_command(const AnalyzeArguments& args) {
                    "stress) = ("
                 << fit.kappa_predicted[0] << ", " << fit.kappa_predicted[1] << ", "
                 << fit.kappa_predicted[2] << "), rms log error " << fit.rms_log_error_predicted
-                << '\n';
+                << "; of their pressure (" << fit.kappa_predicted_pressure[0] << ", "
+                << fit.kappa_predicted_pressure[1] << ", " << fit.kappa_predicted_pressure[2]
+                << "), rms log error " << fit.rms_log_error_predicted_pressure << '\n';
     if (!fit.low_plateau_reached || !fit.high_plateau_reached)
       std::cout << "  warning: the " << (!fit.low_plateau_reached ? "low" : "high")
                 << "-stress plateau is not reached (end points differ by more than 10%)\n";

@@ -42,7 +42,10 @@ const std::vector<std::string>& flow_curve_observables() {
       "Z_11", "Z_12", "Z_22", "sigma_xz_contact_normal_frictional_11",
       "sigma_xz_contact_normal_frictional_12", "sigma_xz_contact_normal_frictional_22",
       "sigma_xz_contact_tangential_11", "sigma_xz_contact_tangential_12",
-      "sigma_xz_contact_tangential_22",
+      "sigma_xz_contact_tangential_22", "pressure_contact_normal_frictional_11",
+      "pressure_contact_normal_frictional_12", "pressure_contact_normal_frictional_22",
+      "pressure_contact_tangential_11", "pressure_contact_tangential_12",
+      "pressure_contact_tangential_22",
       // and the fabric anisotropy <n_x n_z> of each type's contacts.
       "fabric_xz_11", "fabric_xz_12", "fabric_xz_22"};
   return names;
@@ -179,6 +182,11 @@ std::vector<FlowCurvePoint> parse_flow_curve(std::string_view text,
       p.frictional_stress[k] = optional(normal) + optional(tangential);
       p.frictional_stress_sem[k] =
           std::hypot(optional(normal + "_sem"), optional(tangential + "_sem"));
+      const std::string normal_p = "pressure_contact_normal_frictional_" + type;
+      const std::string tangential_p = "pressure_contact_tangential_" + type;
+      p.frictional_pressure[k] = optional(normal_p) + optional(tangential_p);
+      p.frictional_pressure_sem[k] =
+          std::hypot(optional(normal_p + "_sem"), optional(tangential_p + "_sem"));
     }
     const auto check = [&](const char* column, double value, bool ok, const char* allowed) {
       if (!ok)

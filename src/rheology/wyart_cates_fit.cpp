@@ -36,22 +36,22 @@ double rms(double sum_squares, std::size_t n) {
 
 }  // namespace
 
-StressShares frictional_stress_shares(const FlowCurvePoint& p) {
+StressShares shares_of(const ByContactType& parts, const ByContactType& errors) {
   StressShares s;
   double total = 0.0;
-  for (double x : p.frictional_stress) total += x;
+  for (double x : parts) total += x;
   if (!(total > 0.0)) {
     s.share.fill(kNaN);
     s.error.fill(kNaN);
     return s;
   }
   for (std::size_t t = 0; t < 3; ++t) {
-    s.share[t] = p.frictional_stress[t] / total;
+    s.share[t] = parts[t] / total;
     // d share_t / d a_u = (delta_tu - share_t) / total.
     double variance = 0.0;
     for (std::size_t u = 0; u < 3; ++u) {
       const double d = ((t == u ? 1.0 : 0.0) - s.share[t]) / total;
-      variance += d * d * p.frictional_stress_sem[u] * p.frictional_stress_sem[u];
+      variance += d * d * errors[u] * errors[u];
     }
     s.error[t] = std::sqrt(variance);
   }
@@ -59,6 +59,25 @@ StressShares frictional_stress_shares(const FlowCurvePoint& p) {
 }
 
 namespace {
+
+// The extended model's viscosities under the weights kappa (NaN throughout without them), and
+// their rms log error.
+double predicted_curve(std::span<const FlowCurvePoint> points, const WyartCatesFit& r,
+                       const ByContactType& kappa, std::vector<double>* eta) {
+  double sum = 0.0;
+  std::size_t n = 0;
+  const bool given = std::isfinite(kappa[0]);
+  for (const auto& p : points) {
+    const double value =
+        given ? divergence_viscosity(p.phi, wyart_cates_jamming_fraction(
+                                                polydisperse_fraction(p.f_ij, kappa, r.f_infinity),
+                                                r.phi_0, r.phi_m))
+              : kNaN;
+    if (eta) eta->push_back(value);
+    if (std::isfinite(value)) sum += log_misfit(p.eta_r, value), ++n;
+  }
+  return rms(sum, n);
+}
 
 // Everything but the uncertainties, on points sorted by stress.
 WyartCatesFit fit_once(std::span<const FlowCurvePoint> points, double plateau_tolerance) {
@@ -83,12 +102,18 @@ WyartCatesFit fit_once(std::span<const FlowCurvePoint> points, double plateau_to
   r.kappa = fit_kappa(points, r.phi_0, r.phi_m, r.f_infinity);
   for (std::size_t t = 0; t < 3; ++t)
     r.delta[t] = r.f_infinity[t] > 0.0 ? r.kappa[t] / r.f_infinity[t] : kNaN;
-  const StressShares shares = frictional_stress_shares(high);
-  r.kappa_predicted = shares.share;
-  r.kappa_predicted_error = shares.error;
-  const bool predicted = std::isfinite(r.kappa_predicted[0]);
-  double wc_sum = 0.0, ext_sum = 0.0, pred_sum = 0.0;
-  std::size_t wc_n = 0, ext_n = 0, pred_n = 0;
+  const StressShares stress = shares_of(high.frictional_stress, high.frictional_stress_sem);
+  r.kappa_predicted = stress.share;
+  r.kappa_predicted_error = stress.error;
+  const StressShares pressure = shares_of(high.frictional_pressure, high.frictional_pressure_sem);
+  r.kappa_predicted_pressure = pressure.share;
+  r.kappa_predicted_pressure_error = pressure.error;
+  r.rms_log_error_predicted =
+      predicted_curve(points, r, r.kappa_predicted, &r.eta_extended_predicted);
+  r.rms_log_error_predicted_pressure =
+      predicted_curve(points, r, r.kappa_predicted_pressure, nullptr);
+  double wc_sum = 0.0, ext_sum = 0.0;
+  std::size_t wc_n = 0, ext_n = 0;
   for (const auto& p : points) {
     const double phi_j = wyart_cates_jamming_fraction(p.f, r.phi_0, r.phi_m);
     r.phi_jamming_wc.push_back(phi_j);
@@ -100,18 +125,10 @@ WyartCatesFit fit_once(std::span<const FlowCurvePoint> points, double plateau_to
     if (std::isfinite(r.eta_wc.back())) wc_sum += log_misfit(p.eta_r, r.eta_wc.back()), ++wc_n;
     if (std::isfinite(r.eta_extended.back()))
       ext_sum += log_misfit(p.eta_r, r.eta_extended.back()), ++ext_n;
-    r.eta_extended_predicted.push_back(
-        predicted ? divergence_viscosity(
-                        p.phi, wyart_cates_jamming_fraction(
-                                   polydisperse_fraction(p.f_ij, r.kappa_predicted, r.f_infinity),
-                                   r.phi_0, r.phi_m))
-                  : kNaN);
-    if (std::isfinite(r.eta_extended_predicted.back()))
-      pred_sum += log_misfit(p.eta_r, r.eta_extended_predicted.back()), ++pred_n;
   }
   r.rms_log_error_wc = rms(wc_sum, wc_n);
   r.rms_log_error_extended = rms(ext_sum, ext_n);
-  r.rms_log_error_predicted = rms(pred_sum, pred_n);
+
   return r;
 }
 

@@ -13,9 +13,10 @@ struct FlowCurvePoint {
   double eta_r = 0.0, eta_r_sem = 0.0;
   double f = 0.0, f_sem = 0.0;
   ByContactType f_ij{}, f_ij_sem{};  // 11, 12, 22 (paper normalisation, f = sum f_ij)
-  // The frictional contacts' contact stress by type, normal and tangential parts of sigma_xz
-  // (sigma0); zero where the table has no such columns.
+  // The frictional contacts' contact stress by type, normal and tangential parts of sigma_xz,
+  // and of the pressure (sigma0); zero where the table has no such columns.
   ByContactType frictional_stress{}, frictional_stress_sem{};
+  ByContactType frictional_pressure{}, frictional_pressure_sem{};
 };
 
 }  // namespace thicken

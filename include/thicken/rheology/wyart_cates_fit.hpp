@@ -8,8 +8,9 @@
 //              squares on log eta_r (a grid on the simplex, refined twice; the paper fits by eye);
 //              Delta_ij = kappa_ij / f_ij^inf.
 //   predicted  kappa_ij as each type's share of the frictional contacts' contact stress
-//              (sigma_xz, normal and tangential) at the highest stress, with the extended
-//              model's error under those weights: a weight from the forces, not fitted.
+//              (sigma_xz, normal and tangential) at the highest stress, and as its share of
+//              their contact pressure, each with the extended model's error under those
+//              weights: weights from the forces, not fitted.
 // Uncertainties: a parametric bootstrap that redraws every eta_r (log-normal) and f_ij (normal)
 // from its mean and standard error and refits everything.
 #include <cstdint>
@@ -38,14 +39,15 @@ struct WyartCatesFit {
   ByContactType kappa{}, kappa_error{};  // 0 for types absent at high stress
   ByContactType delta{}, delta_error{};  // NaN for types absent at high stress
   // NaN without the flow curve's contact-stress columns (or no frictional stress at all).
-  ByContactType kappa_predicted{}, kappa_predicted_error{};
+  ByContactType kappa_predicted{}, kappa_predicted_error{};                    // sigma_xz shares
+  ByContactType kappa_predicted_pressure{}, kappa_predicted_pressure_error{};  // pressure shares
   // Per point, in increasing stress order.
   std::vector<FlowCurvePoint> points;
   std::vector<double> phi_jamming_wc, eta_wc;                   // from f (Eq. 2, Eq. 1)
   std::vector<double> f_poly, eta_extended;                     // from f_poly (Eq. 5, 4, 1)
   std::vector<double> eta_extended_predicted;                   // the same with kappa_predicted
   double rms_log_error_wc = 0.0, rms_log_error_extended = 0.0;  // over finite predictions
-  double rms_log_error_predicted = 0.0;
+  double rms_log_error_predicted = 0.0, rms_log_error_predicted_pressure = 0.0;
 };
 
 // points: one composition and volume fraction, at least 2 stresses (any order).
@@ -56,12 +58,12 @@ WyartCatesFit fit_wyart_cates(std::span<const FlowCurvePoint> points,
 ByContactType fit_kappa(std::span<const FlowCurvePoint> points, double phi_0, double phi_m,
                         const ByContactType& f_infinity);
 
-// Each type's share of a point's frictional contact stress, with its error propagated from the
-// parts' (independent) errors; NaN where the point has none.
+// Each type's share of parts summed over the types, with its error propagated from the parts'
+// (independent) errors; NaN where the sum is not positive.
 struct StressShares {
   ByContactType share{}, error{};
 };
-StressShares frictional_stress_shares(const FlowCurvePoint& p);
+StressShares shares_of(const ByContactType& parts, const ByContactType& errors);
 
 // The paper's experimental mode: measured flow curves (sigma in Pa, eta_r) at known phi, each
 // with a simulated f(sigma / sigma0) of the same composition. sigma0 is fitted globally, phi_0

@@ -99,10 +99,8 @@ TEST(WyartCatesFit, DataMadeByPlainWyartCatesGiveDeltaOne) {
 }
 
 TEST(WyartCatesFit, StressSharesAreTheFrictionalStressOfEachTypeOverTheirSum) {
-  FlowCurvePoint p;
-  p.frictional_stress = {1.0, 2.0, 1.0};
-  p.frictional_stress_sem = {0.1, 0.2, 0.0};
-  const StressShares s = frictional_stress_shares(p);
+  const ByContactType parts{1.0, 2.0, 1.0}, errors{0.1, 0.2, 0.0};
+  const StressShares s = shares_of(parts, errors);
   EXPECT_NEAR(s.share[0], 0.25, 1e-15);
   EXPECT_NEAR(s.share[1], 0.5, 1e-15);
   EXPECT_NEAR(s.share[2], 0.25, 1e-15);
@@ -110,19 +108,18 @@ TEST(WyartCatesFit, StressSharesAreTheFrictionalStressOfEachTypeOverTheirSum) {
   for (std::size_t t = 0; t < 3; ++t) {
     double variance = 0.0;
     for (std::size_t u = 0; u < 3; ++u) {
-      FlowCurvePoint up = p, down = p;
+      ByContactType up = parts, down = parts;
       const double h = 1e-6;
-      up.frictional_stress[u] += h;
-      down.frictional_stress[u] -= h;
+      up[u] += h;
+      down[u] -= h;
       const double d =
-          (frictional_stress_shares(up).share[t] - frictional_stress_shares(down).share[t]) /
-          (2 * h);
-      variance += d * d * p.frictional_stress_sem[u] * p.frictional_stress_sem[u];
+          (shares_of(up, errors).share[t] - shares_of(down, errors).share[t]) / (2 * h);
+      variance += d * d * errors[u] * errors[u];
     }
     EXPECT_NEAR(s.error[t], std::sqrt(variance), 1e-8) << "type " << t;
   }
   // No frictional stress (a table without the columns): no shares.
-  EXPECT_TRUE(std::isnan(frictional_stress_shares(FlowCurvePoint{}).share[0]));
+  EXPECT_TRUE(std::isnan(shares_of({}, {}).share[0]));
 }
 
 TEST(WyartCatesFit, PredictedKappaIsTheHighStressShareAndScoresTheExtendedModel) {
@@ -134,8 +131,13 @@ TEST(WyartCatesFit, PredictedKappaIsTheHighStressShareAndScoresTheExtendedModel)
   // Stress shares that are the model's own weights: the prediction is the fit, and scores as
   // well; other shares (plain WC's, kappa = f_inf) score worse.
   points.back().frictional_stress = {0.6 * 50, 0.3 * 50, 0.1 * 50};
+  points.back().frictional_pressure = {0.15, 0.45, 0.40};  // pressure shares that are WC's
   WyartCatesFit fit = fit_wyart_cates(points, s);
-  for (std::size_t t = 0; t < 3; ++t) EXPECT_NEAR(fit.kappa_predicted[t], kappa[t], 1e-12);
+  for (std::size_t t = 0; t < 3; ++t) {
+    EXPECT_NEAR(fit.kappa_predicted[t], kappa[t], 1e-12);
+    EXPECT_NEAR(fit.kappa_predicted_pressure[t], f_inf[t], 1e-12);
+  }
+  EXPECT_NEAR(fit.rms_log_error_predicted_pressure, fit.rms_log_error_wc, 1e-9);
   EXPECT_LT(fit.rms_log_error_predicted, 1e-3);
   EXPECT_NEAR(fit.rms_log_error_predicted, fit.rms_log_error_extended, 1e-3);
   ASSERT_EQ(fit.eta_extended_predicted.size(), points.size());
@@ -145,8 +147,10 @@ TEST(WyartCatesFit, PredictedKappaIsTheHighStressShareAndScoresTheExtendedModel)
   EXPECT_GT(fit.rms_log_error_predicted, 10 * fit.rms_log_error_extended);
   // Without the columns: no prediction.
   points.back().frictional_stress = {};
+  points.back().frictional_pressure = {};
   fit = fit_wyart_cates(points, s);
   EXPECT_TRUE(std::isnan(fit.kappa_predicted[1]));
+  EXPECT_TRUE(std::isnan(fit.kappa_predicted_pressure[1]));
   EXPECT_TRUE(std::isnan(fit.rms_log_error_predicted));
 }
 
