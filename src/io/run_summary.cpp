@@ -128,7 +128,11 @@ RunComposition composition_of(const RunSummary& s) {
 RunControl control_of(const RunSummary& s) {
   const json& control = object_or_empty(s.scene, "control");
   RunControl c{text_or(control, "mode"), kNotMeasured};
-  c.value = number_or(control, c.mode == "stress" ? "shear_stress" : "shear_rate");
+  const char* key = c.mode == "stress" ? "shear_stress" : "shear_rate";
+  c.value = number_or(control, key);
+  // A protocol's means are its last stage's, and so is the value they go with.
+  if (control.contains("stages") && control["stages"].is_array() && !control["stages"].empty())
+    c.value = number_or(control["stages"].back(), key);
   return c;
 }
 

@@ -121,7 +121,8 @@ struct RunComposition {
 };
 RunComposition composition_of(const RunSummary& s);
 
-// The control ("stress" or "rate") and its imposed value.
+// The control ("stress" or "rate") and its imposed value (a protocol's: its last stage's, whose
+// window the run's means are).
 struct RunControl {
   std::string mode;
   double value = kNotMeasured;

@@ -172,8 +172,10 @@ TEST(ControlProtocol, EachStageHoldsItsStressAndIsSummarisedOnItsOwn) {
     EXPECT_EQ(st.window_samples, 7u) << "stage " << k;
     EXPECT_GT(st.mean("eta_r"), 1.0);
   }
-  // The run's own window is its last stage's, to the last digit.
+  // The run's own window is its last stage's, to the last digit, and so is the value a flow
+  // curve gives it.
   EXPECT_EQ(s.mean("eta_r"), s.stages[3].mean("eta_r"));
+  EXPECT_EQ(control_of(s).value, 5.0);
   EXPECT_EQ(s.window_samples, s.stages[3].window_samples);
   // stages.csv holds the same means, and the summary reads back.
   const CsvTable table = read_csv(dir / "stages.csv");
