@@ -11,12 +11,11 @@ the runs' own errors. phi_J = phi / (1 - eta_r^-1/2) is the jamming fraction WC'
 for the measured viscosity (phi_m on the plateau). Prints a markdown table and writes the CSV.
 """
 import argparse
-import csv
 import json
 import re
 from pathlib import Path
 
-from seed_statistics import combine, jamming_fraction, mean_sem
+from seed_statistics import combine, jamming_fraction, mean_sem, write_csv
 
 ROOT = Path(__file__).resolve().parent.parent
 PHI = 0.53
@@ -66,11 +65,7 @@ def main():
         print(f"| {r['sigma']:g} | {r['N']} | {r['seeds']} | {r['eta_r']:.1f} ± {r['eta_r_sem']:.1f}"
               f" | {r['f']:.3f} ± {r['f_sem']:.3f} | {r['Z']:.2f} ± {r['Z_sem']:.2f}"
               f" | {r['phi_J']:.4f} ± {r['phi_J_sem']:.4f} |")
-    with open(args.out, "w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=list(rows[0].keys()))
-        w.writeheader()
-        w.writerows(rows)
-    print(f"wrote {args.out}")
+    write_csv(args.out, rows)
 
 
 if __name__ == "__main__":

@@ -9,13 +9,12 @@ gives each variant's difference from the default in combined standard errors. ph
 for the measured viscosity (phi_m on the plateau). Prints a markdown table, writes the CSV.
 """
 import argparse
-import csv
 import json
 import math
 import re
 from pathlib import Path
 
-from seed_statistics import combine, jamming_fraction, mean_sem
+from seed_statistics import combine, jamming_fraction, mean_sem, write_csv
 
 ROOT = Path(__file__).resolve().parent.parent
 RUNS = ROOT / "results" / "model_variants" / "n500" / "runs_n500" / "runs"
@@ -26,6 +25,7 @@ LABELS = {
     "tangential_stiffness10000": "k_t = k_n (for 0.5 k_n)",
     "delta0.01": "lubrication delta 1e-2 (for 1e-3)",
     "max_gap0.25": "lubrication cutoff 0.25 (for 0.5)",
+    "tangential_stiffness2857.142857142857": "k_t = 2/7 k_n (LAMMPS's gran/hooke default)",
 }
 
 
@@ -64,11 +64,7 @@ def main():
         print(f"| {r['label']} | {r['seeds']} | {r['eta_r']:.1f} ± {r['eta_r_sem']:.1f} | {change}"
               f" | {r['f']:.3f} ± {r['f_sem']:.3f} | {r['Z']:.2f} ± {r['Z_sem']:.2f}"
               f" | {r['phi_J']:.4f} ± {r['phi_J_sem']:.4f} | {r['steady_runs']} of {r['seeds']} |")
-    with open(args.out, "w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=list(rows[0].keys()))
-        w.writeheader()
-        w.writerows(rows)
-    print(f"wrote {args.out}")
+    write_csv(args.out, rows)
 
 
 if __name__ == "__main__":

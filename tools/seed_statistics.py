@@ -1,4 +1,5 @@
-"""Runs of one setting from several seeds, combined (the studies' tables)."""
+"""The studies' tables: runs of one setting from several seeds combined, and the CSV written."""
+import csv
 import math
 
 
@@ -23,3 +24,12 @@ def jamming_fraction(phi, eta, eta_sem):
     """phi_J = phi / (1 - eta_r^-1/2), WC's Eq. 1 for a measured viscosity, with its error."""
     phi_j = phi / (1.0 - eta ** -0.5)
     return phi_j, phi * 0.5 * eta ** -1.5 / (1.0 - eta ** -0.5) ** 2 * eta_sem
+
+
+def write_csv(path, rows):
+    """rows (dicts with the same keys) as a CSV table; says where."""
+    with open(path, "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=list(rows[0].keys()))
+        w.writeheader()
+        w.writerows(rows)
+    print(f"wrote {path}")

@@ -15,12 +15,11 @@ value with its standard error and their difference in combined standard errors, 
 CSV.
 """
 import argparse
-import csv
 import json
 import math
 from pathlib import Path
 
-from seed_statistics import mean_sem
+from seed_statistics import mean_sem, write_csv
 
 ROOT = Path(__file__).resolve().parent.parent
 ALPHA = 0.25
@@ -76,11 +75,7 @@ def main():
               f" | {r['f_xi0']:.3f} ± {r['f_xi0_sem']:.3f}"
               f" | {r['f_xi1']:.3f} ± {r['f_xi1_sem']:.3f}"
               f" | {r['f_difference_in_sem']:+.1f} se |")
-    with open(args.out, "w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=list(rows[0].keys()))
-        w.writeheader()
-        w.writerows(rows)
-    print(f"wrote {args.out}")
+    write_csv(args.out, rows)
 
 
 if __name__ == "__main__":
