@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "support/cli_runner.hpp"
+#include "support/small_frictional_scene.hpp"
 #include "thicken/core/error.hpp"
 #include "thicken/io/flow_curve_file.hpp"
 #include "thicken/io/scene_file.hpp"
@@ -19,28 +20,10 @@
 namespace thicken {
 namespace {
 
-// 150 spheres with lubrication, springs and critical-load friction (test/small_frictional_scene's
-// physics), under a protocol given by `control`; checkpoints every 0.05.
+// The tests' small frictional scene (support/small_frictional_scene.hpp) under a protocol given
+// by `control`.
 std::string scene_with(const std::string& control, const std::string& run = "") {
-  return R"(
-[particles]
-count = 150
-volume_fraction = 0.5
-size_ratio = 0.5
-small_fraction = 0.5
-seed = 3
-[control]
-)" + control +
-         R"(
-[terms.stokes_drag]
-[terms.contact_spring]
-normal_stiffness = 1000
-[terms.lubrication]
-[terms.friction]
-[run]
-output_interval = 0.01
-checkpoint_interval = 0.05
-)" + run;
+  return test::small_frictional_scene_with(control, run);
 }
 
 const std::string kUpAndDown = R"(mode = "stress"
