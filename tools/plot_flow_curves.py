@@ -21,6 +21,7 @@ Needs Debian's python3-matplotlib and numpy; it reads through the package's pure
 import argparse
 import json
 import math
+import re
 import os
 import sys
 
@@ -37,8 +38,18 @@ except ImportError:  # the package as the build assembles it, else its sources: 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
+# The contact types, as the flow curve's f_ij columns name them (main reads them): the paper's
+# three for two size classes, 11, 12, 22, 13, 23, 33, ... for more.
 TYPES = ("11", "12", "22")
-TYPE_COLOURS = {"11": "tab:red", "12": "tab:green", "22": "tab:blue"}
+TYPE_COLOURS = {"11": "tab:red", "12": "tab:green", "22": "tab:blue", "13": "tab:orange",
+                "23": "tab:purple", "33": "tab:brown", "14": "tab:pink", "24": "tab:gray",
+                "34": "tab:olive", "44": "tab:cyan"}
+
+
+def contact_types(row):
+    """The types whose f_ij (or, without friction, Z_ij) columns the row has, in column order."""
+    names = [k[2:] for k in row if re.fullmatch(r"f_\d\d", k)]
+    return tuple(names or (k[2:] for k in row if re.fullmatch(r"Z_\d\d", k))) or TYPES
 
 
 def read_csv(path):
@@ -154,7 +165,7 @@ def plot_predictions(pred_groups, out):
 
 
 def by_type_values(analysis, key, t, missing):
-    return [a[key][t] if key in a and a[key][t] is not None else missing for a in analysis]
+    return [a[key][t] if key in a and a[key].get(t) is not None else missing for a in analysis]
 
 
 def plot_kappa_delta(analysis, out):
@@ -243,7 +254,9 @@ def main():
     rows = read_csv(flow)
     # Lognormal radii: one curve per polydispersity, and the analysis's compositions (by xi, the
     # small class's volume share) named by theirs.
-    global KEY
+    global KEY, TYPES
+    if rows:
+        TYPES = contact_types(rows[0])
     p_of_xi = {round(r["xi"], 2): r["polydispersity"] for r in rows
                if not math.isnan(r.get("polydispersity", math.nan))}
     if rows and len(p_of_xi) == len({round(r["xi"], 2) for r in rows}):

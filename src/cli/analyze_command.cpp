@@ -6,6 +6,7 @@
 #include <iomanip>
 #include <iostream>
 #include <map>
+#include <sstream>
 
 #include <nlohmann/json.hpp>
 
@@ -25,8 +26,37 @@ nlohmann::json number(double x) {
 std::string cell(double x) {
   return std::isfinite(x) ? exact_text(x) : "";
 }
-nlohmann::json by_type(const ByContactType& v) {
-  return {{"11", number(v[0])}, {"12", number(v[1])}, {"22", number(v[2])}};
+nlohmann::json by_type(const ByContactType& v, int types) {
+  nlohmann::json out = nlohmann::json::object();
+  for (int t = 0; t < types; ++t)
+    out[contact_type_name(t)] = number(v[static_cast<std::size_t>(t)]);
+  return out;
+}
+
+// "prefix11suffix,prefix12suffix,...": a header's by-type columns.
+std::string typed_columns(int types, const std::string& prefix, const std::string& suffix = "") {
+  std::string out;
+  for (int t = 0; t < types; ++t) out += (t ? "," : "") + prefix + contact_type_name(t) + suffix;
+  return out;
+}
+
+// "prefix11,prefix11_error,prefix12,...".
+std::string typed_columns_with_errors(int types, const std::string& prefix) {
+  std::string out;
+  for (int t = 0; t < types; ++t) {
+    const std::string name = prefix + contact_type_name(t);
+    out += (t ? "," : "") + name + "," + name + "_error";
+  }
+  return out;
+}
+
+// "(x_11, x_12, ...)" for the terminal.
+std::string typed_values(const ByContactType& v, int types) {
+  std::ostringstream out;
+  out << std::setprecision(4) << '(';
+  for (int t = 0; t < types; ++t) out << (t ? ", " : "") << v[static_cast<std::size_t>(t)];
+  out << ')';
+  return out.str();
 }
 
 // Groups by (xi, phi), in increasing xi then phi.
@@ -140,18 +170,19 @@ int analyze_command(const AnalyzeArguments& args) {
   settings.bootstrap_samples = args.bootstrap;
   nlohmann::json all = nlohmann::json::array();
   std::ostringstream table, predictions;
+  // The file's contact types: the paper's 3 for two size classes, 6 for three, ...
+  const int types = points.front().contact_types;
+  const auto count = static_cast<std::size_t>(types);
   table << "xi,phi,points,eta_0,eta_m,phi_0,phi_0_error,phi_m,phi_m_error,low_plateau,"
-           "high_plateau,f_inf_11,f_inf_12,f_inf_22,kappa_11,kappa_11_error,kappa_12,"
-           "kappa_12_error,kappa_22,kappa_22_error,delta_11,delta_11_error,delta_12,"
-           "delta_12_error,delta_22,delta_22_error,rms_log_error_wc,rms_log_error_extended,"
-           "kappa_predicted_11,kappa_predicted_11_error,kappa_predicted_12,"
-           "kappa_predicted_12_error,kappa_predicted_22,kappa_predicted_22_error,"
-           "rms_log_error_predicted,kappa_predicted_pressure_11,"
-           "kappa_predicted_pressure_11_error,kappa_predicted_pressure_12,"
-           "kappa_predicted_pressure_12_error,kappa_predicted_pressure_22,"
-           "kappa_predicted_pressure_22_error,rms_log_error_predicted_pressure\n";
-  predictions << "xi,phi,sigma,eta_r,eta_r_sem,f,f_11,f_12,f_22,phi_jamming_wc,eta_wc,f_poly,"
-                 "eta_extended,eta_extended_predicted\n";
+           "high_plateau,"
+        << typed_columns(types, "f_inf_") << ',' << typed_columns_with_errors(types, "kappa_")
+        << ',' << typed_columns_with_errors(types, "delta_")
+        << ",rms_log_error_wc,rms_log_error_extended,"
+        << typed_columns_with_errors(types, "kappa_predicted_") << ",rms_log_error_predicted,"
+        << typed_columns_with_errors(types, "kappa_predicted_pressure_")
+        << ",rms_log_error_predicted_pressure\n";
+  predictions << "xi,phi,sigma,eta_r,eta_r_sem,f," << typed_columns(types, "f_")
+              << ",phi_jamming_wc,eta_wc,f_poly,eta_extended,eta_extended_predicted\n";
   std::cout << std::setprecision(4);
   for (const auto& [key, group] : by_composition(points)) {
     if (group.size() < 2) {
@@ -172,61 +203,59 @@ int analyze_command(const AnalyzeArguments& args) {
          {"phi_m_error", number(fit.phi_m_error)},
          {"low_plateau_reached", fit.low_plateau_reached},
          {"high_plateau_reached", fit.high_plateau_reached},
-         {"f_infinity", by_type(fit.f_infinity)},
-         {"kappa", by_type(fit.kappa)},
-         {"kappa_error", by_type(fit.kappa_error)},
-         {"delta", by_type(fit.delta)},
-         {"delta_error", by_type(fit.delta_error)},
+         {"f_infinity", by_type(fit.f_infinity, types)},
+         {"kappa", by_type(fit.kappa, types)},
+         {"kappa_error", by_type(fit.kappa_error, types)},
+         {"delta", by_type(fit.delta, types)},
+         {"delta_error", by_type(fit.delta_error, types)},
          {"rms_log_error_wc", number(fit.rms_log_error_wc)},
          {"rms_log_error_extended", number(fit.rms_log_error_extended)},
-         {"kappa_predicted", by_type(fit.kappa_predicted)},
-         {"kappa_predicted_error", by_type(fit.kappa_predicted_error)},
+         {"kappa_predicted", by_type(fit.kappa_predicted, types)},
+         {"kappa_predicted_error", by_type(fit.kappa_predicted_error, types)},
          {"rms_log_error_predicted", number(fit.rms_log_error_predicted)},
-         {"kappa_predicted_pressure", by_type(fit.kappa_predicted_pressure)},
-         {"kappa_predicted_pressure_error", by_type(fit.kappa_predicted_pressure_error)},
+         {"kappa_predicted_pressure", by_type(fit.kappa_predicted_pressure, types)},
+         {"kappa_predicted_pressure_error", by_type(fit.kappa_predicted_pressure_error, types)},
          {"rms_log_error_predicted_pressure", number(fit.rms_log_error_predicted_pressure)}});
     table << cell(fit.xi) << ',' << cell(fit.phi) << ',' << fit.points.size() << ','
           << cell(fit.eta_0) << ',' << cell(fit.eta_m) << ',' << cell(fit.phi_0) << ','
           << cell(fit.phi_0_error) << ',' << cell(fit.phi_m) << ',' << cell(fit.phi_m_error) << ','
           << fit.low_plateau_reached << ',' << fit.high_plateau_reached;
-    for (const auto* v : {&fit.f_infinity})
-      for (double x : *v) table << ',' << cell(x);
-    for (std::size_t t = 0; t < 3; ++t)
+    for (std::size_t t = 0; t < count; ++t) table << ',' << cell(fit.f_infinity[t]);
+    for (std::size_t t = 0; t < count; ++t)
       table << ',' << cell(fit.kappa[t]) << ',' << cell(fit.kappa_error[t]);
-    for (std::size_t t = 0; t < 3; ++t)
+    for (std::size_t t = 0; t < count; ++t)
       table << ',' << cell(fit.delta[t]) << ',' << cell(fit.delta_error[t]);
     table << ',' << cell(fit.rms_log_error_wc) << ',' << cell(fit.rms_log_error_extended);
-    for (std::size_t t = 0; t < 3; ++t)
+    for (std::size_t t = 0; t < count; ++t)
       table << ',' << cell(fit.kappa_predicted[t]) << ',' << cell(fit.kappa_predicted_error[t]);
     table << ',' << cell(fit.rms_log_error_predicted);
-    for (std::size_t t = 0; t < 3; ++t)
+    for (std::size_t t = 0; t < count; ++t)
       table << ',' << cell(fit.kappa_predicted_pressure[t]) << ','
             << cell(fit.kappa_predicted_pressure_error[t]);
     table << ',' << cell(fit.rms_log_error_predicted_pressure) << '\n';
     for (std::size_t k = 0; k < fit.points.size(); ++k) {
       const auto& p = fit.points[k];
       predictions << cell(p.xi) << ',' << cell(p.phi) << ',' << cell(p.sigma) << ','
-                  << cell(p.eta_r) << ',' << cell(p.eta_r_sem) << ',' << cell(p.f) << ','
-                  << cell(p.f_ij[0]) << ',' << cell(p.f_ij[1]) << ',' << cell(p.f_ij[2]) << ','
-                  << cell(fit.phi_jamming_wc[k]) << ',' << cell(fit.eta_wc[k]) << ','
+                  << cell(p.eta_r) << ',' << cell(p.eta_r_sem) << ',' << cell(p.f) << ',';
+      for (std::size_t t = 0; t < count; ++t) predictions << cell(p.f_ij[t]) << ',';
+      predictions << cell(fit.phi_jamming_wc[k]) << ',' << cell(fit.eta_wc[k]) << ','
                   << cell(fit.f_poly[k]) << ',' << cell(fit.eta_extended[k]) << ','
                   << cell(fit.eta_extended_predicted[k]) << '\n';
     }
     std::cout << "xi = " << fit.xi << ", phi = " << fit.phi << " (" << fit.points.size()
               << " stresses): eta_0 = " << fit.eta_0 << ", eta_m = " << fit.eta_m
               << ", phi_0 = " << fit.phi_0 << " +- " << fit.phi_0_error << ", phi_m = " << fit.phi_m
-              << " +- " << fit.phi_m_error << "\n  kappa (11, 12, 22) = (" << fit.kappa[0] << ", "
-              << fit.kappa[1] << ", " << fit.kappa[2] << "), Delta = (" << fit.delta[0] << ", "
-              << fit.delta[1] << ", " << fit.delta[2] << "), rms log error WC "
+              << " +- " << fit.phi_m_error << "\n  kappa (" << typed_columns(types, "")
+              << ") = " << typed_values(fit.kappa, types)
+              << ", Delta = " << typed_values(fit.delta, types) << ", rms log error WC "
               << fit.rms_log_error_wc << ", extended " << fit.rms_log_error_extended << '\n';
     if (std::isfinite(fit.kappa_predicted[0]))
       std::cout << "  predicted kappa (shares of the frictional contact stress at the highest "
-                   "stress) = ("
-                << fit.kappa_predicted[0] << ", " << fit.kappa_predicted[1] << ", "
-                << fit.kappa_predicted[2] << "), rms log error " << fit.rms_log_error_predicted
-                << "; of their pressure (" << fit.kappa_predicted_pressure[0] << ", "
-                << fit.kappa_predicted_pressure[1] << ", " << fit.kappa_predicted_pressure[2]
-                << "), rms log error " << fit.rms_log_error_predicted_pressure << '\n';
+                   "stress) = "
+                << typed_values(fit.kappa_predicted, types) << ", rms log error "
+                << fit.rms_log_error_predicted << "; of their pressure "
+                << typed_values(fit.kappa_predicted_pressure, types) << ", rms log error "
+                << fit.rms_log_error_predicted_pressure << '\n';
     if (!fit.low_plateau_reached || !fit.high_plateau_reached)
       std::cout << "  warning: the " << (!fit.low_plateau_reached ? "low" : "high")
                 << "-stress plateau is not reached (end points differ by more than 10%)\n";

@@ -10,8 +10,7 @@ void Contributions::reset(std::size_t particles, std::size_t pair_terms,
   force.assign(particles, Vec3::Zero());
   torque.assign(particles, Vec3::Zero());
   virial.assign(pair_terms, Mat3::Zero());
-  virial_by_type.assign(split_virial_by_type ? pair_terms : 0,
-                        {Mat3::Zero(), Mat3::Zero(), Mat3::Zero()});
+  virial_by_type.assign(split_virial_by_type ? pair_terms : 0, zero_stress_by_type());
   hydrodynamics.clear();
   hydrodynamics_term.clear();
   contacts = 0;

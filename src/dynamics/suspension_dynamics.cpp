@@ -257,10 +257,10 @@ void SuspensionDynamics::evaluate(std::span<const double> y, bool want_stress) {
 }
 
 Mat3 SuspensionDynamics::stresslet_sum(std::size_t term, const Eigen::VectorXd& velocity,
-                                       const Mat3& e, std::array<Mat3, 3>& by_type,
+                                       const Mat3& e, ByType<Mat3>& by_type,
                                        const std::vector<NeighbourPair>* only) const {
   Mat3 s = Mat3::Zero();
-  by_type = {Mat3::Zero(), Mat3::Zero(), Mat3::Zero()};
+  by_type = zero_stress_by_type();
   const auto& hydro = contributions_.hydrodynamics;
   for (std::size_t p = 0; p < hydro.size(); ++p) {
     if (contributions_.hydrodynamics_term[p] != term) continue;
@@ -412,6 +412,7 @@ Observation SuspensionDynamics::observe(double t, std::span<const double> y, boo
   o.shear_rate = balance_.shear_rate();
   o.particles = particles_.size();
   o.contacts = contributions_.contacts;
+  o.contact_types = contact_types(particles_.labels());
   o.contacts_by_type = contributions_.contacts_by_type;
   o.largest_overlap = contributions_.largest_overlap;
   // Solvent: 2 eta0 E_inf with E_xz = E_zx = gamma_dot / 2 (M7, M1).
@@ -428,7 +429,7 @@ Observation SuspensionDynamics::observe(double t, std::span<const double> y, boo
     } else {
       const Mat3& w = contributions_.virial[k];
       part = 0.5 * (w + w.transpose());
-      for (std::size_t type = 0; type < 3; ++type) {
+      for (std::size_t type = 0; type < kMostContactTypes; ++type) {
         const Mat3& wt = contributions_.virial_by_type[k][type];
         typed.by_type[type] = 0.5 * (wt + wt.transpose());
       }
@@ -459,8 +460,8 @@ Observation SuspensionDynamics::observe(double t, std::span<const double> y, boo
   return o;
 }
 
-std::array<double, 3> SuspensionDynamics::contact_fabric_xz(std::span<const double> y) const {
-  std::array<double, 3> sum{}, count{};
+ByType<double> SuspensionDynamics::contact_fabric_xz(std::span<const double> y) const {
+  ByType<double> sum{}, count{};
   const auto r = positions(y);
   const LeesEdwardsBox::Images images = box_.images(strain(y));
   for (const NeighbourPair& p : neighbours_.pairs()) {
@@ -471,7 +472,7 @@ std::array<double, 3> SuspensionDynamics::contact_fabric_xz(std::span<const doub
     sum[type] += d.x() * d.z() / (distance * distance);
     count[type] += 1.0;
   }
-  for (int t = 0; t < 3; ++t) sum[t] = count[t] > 0.0 ? sum[t] / count[t] : 0.0;
+  for (std::size_t t = 0; t < sum.size(); ++t) sum[t] = count[t] > 0.0 ? sum[t] / count[t] : 0.0;
   return sum;
 }
 

@@ -292,7 +292,8 @@ Checkpoint decode_checkpoint(std::string_view bytes, const std::string& name) {
       r.sub("dynamics").fail("coordinates", "3 per particle and the strain");
     for (std::size_t i = 0; i < radius.size(); ++i) {
       if (!(radius[i] > 0.0) || !std::isfinite(radius[i])) conf.fail("radius", "finite, > 0");
-      if (species[i] != 1 && species[i] != 2) conf.fail("species", "1 (large) or 2 (small)");
+      if (species[i] < 1 || species[i] > kMostSizeClasses)
+        conf.fail("species", "a label from 1 (large) to " + std::to_string(kMostSizeClasses));
       c.configuration.particles.add(Vec3(y[3 * i], y[3 * i + 1], y[3 * i + 2]), radius[i],
                                     static_cast<Species>(species[i]));
     }

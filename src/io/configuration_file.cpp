@@ -137,14 +137,15 @@ Configuration parse_configuration(std::string_view text, std::string_view origin
     double x, y, z, a;
     if (!(row >> species >> x >> y >> z >> a))
       throw fail(ln + 1, "expected \"species x y z radius\", found \"" + lines[ln] + "\"");
-    if (species != 1 && species != 2)
-      throw fail(ln + 1,
-                 "species " + std::to_string(species) + " is not allowed: 1 (large) or 2 (small)");
+    if (species < 1 || species > kMostSizeClasses)
+      throw fail(ln + 1, "species " + std::to_string(species) +
+                             " is not allowed: 1 (large) or 2 (small), or a size class 1 to " +
+                             std::to_string(kMostSizeClasses));
     if (!(a > 0.0) || !std::isfinite(a))
       throw fail(ln + 1, "radius " + exact_text(a) + " is not allowed: a finite number > 0");
     if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(z))
       throw fail(ln + 1, "positions must be finite numbers");
-    c.particles.add(Vec3(x, y, z), a, species == 1 ? Species::large : Species::small);
+    c.particles.add(Vec3(x, y, z), a, static_cast<Species>(species));
   }
   return c;
 }

@@ -1,5 +1,6 @@
 #include "thicken/io/flow_curve_file.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <fstream>
@@ -34,21 +35,31 @@ std::string file_text(const std::filesystem::path& path) {
 
 }  // namespace
 
-const std::vector<std::string>& flow_curve_observables() {
-  static const std::vector<std::string> names = {
-      "sigma", "eta_r", "f", "f_11", "f_12", "f_22", "Z", "N1", "N2", "pressure", "shear_rate",
-      // By contact type: Z_ij, and the frictional contacts' contact stress (normal and
-      // tangential, sigma_xz) of each type, which the extended model's weights are set beside.
-      "Z_11", "Z_12", "Z_22", "sigma_xz_contact_normal_frictional_11",
-      "sigma_xz_contact_normal_frictional_12", "sigma_xz_contact_normal_frictional_22",
-      "sigma_xz_contact_tangential_11", "sigma_xz_contact_tangential_12",
-      "sigma_xz_contact_tangential_22", "pressure_contact_normal_frictional_11",
-      "pressure_contact_normal_frictional_12", "pressure_contact_normal_frictional_22",
-      "pressure_contact_tangential_11", "pressure_contact_tangential_12",
-      "pressure_contact_tangential_22",
-      // and the fabric anisotropy <n_x n_z> of each type's contacts.
-      "fabric_xz_11", "fabric_xz_12", "fabric_xz_22"};
+std::vector<std::string> flow_curve_observables(int contact_types) {
+  std::vector<std::string> names = {"sigma", "eta_r", "f"};
+  const auto each_type = [&](const std::string& prefix) {
+    for (int t = 0; t < contact_types; ++t) names.push_back(prefix + contact_type_name(t));
+  };
+  each_type("f_");
+  names.insert(names.end(), {"Z", "N1", "N2", "pressure", "shear_rate"});
+  // By contact type: Z_ij, and the frictional contacts' contact stress (normal and tangential,
+  // sigma_xz) of each type, which the extended model's weights are set beside, and its pressure;
+  each_type("Z_");
+  each_type("sigma_xz_contact_normal_frictional_");
+  each_type("sigma_xz_contact_tangential_");
+  each_type("pressure_contact_normal_frictional_");
+  each_type("pressure_contact_tangential_");
+  // and the fabric anisotropy <n_x n_z> of each type's contacts.
+  each_type("fabric_xz_");
   return names;
+}
+
+int contact_types_of(const RunSummary& summary) {
+  int types = contact_types(2);
+  while (types < kMostContactTypes &&
+         summary.means.count(std::string("Z_") + contact_type_name(types)))
+    ++types;
+  return types;
 }
 
 void write_flow_curve(const std::filesystem::path& path, const std::vector<FlowCurveRow>& rows) {
@@ -56,8 +67,12 @@ void write_flow_curve(const std::filesystem::path& path, const std::vector<FlowC
   {
     std::ofstream out(tmp);
     if (!out) throw Error("cannot write " + tmp.string());
+    // The columns of the run with the most size classes: the others' extra cells are empty.
+    int types = contact_types(2);
+    for (const auto& r : rows) types = std::max(types, contact_types_of(r.summary));
+    const std::vector<std::string> observables = flow_curve_observables(types);
     out << "run,control,control_value,xi,phi,seed,polydispersity";
-    for (const auto& name : flow_curve_observables()) out << ',' << name << ',' << name << "_sem";
+    for (const auto& name : observables) out << ',' << name << ',' << name << "_sem";
     out << ",steady,wall_seconds\n";
     for (const auto& r : rows) {
       const RunSummary& s = r.summary;
@@ -67,7 +82,7 @@ void write_flow_curve(const std::filesystem::path& path, const std::vector<FlowC
           << cell(control.value) << ',' << cell(composition.small_fraction) << ','
           << cell(composition.volume_fraction) << ',' << cell(composition.seed) << ','
           << cell(composition.polydispersity);
-      for (const auto& name : flow_curve_observables())
+      for (const auto& name : observables)
         out << ',' << mean_and_sem(s, name == "sigma" ? "sigma_xz" : name);
       out << ',' << (s.steady ? 1 : 0) << ',' << cell(s.wall_seconds) << '\n';
     }
@@ -156,6 +171,10 @@ std::vector<FlowCurvePoint> parse_flow_curve(std::string_view text,
   };
   const int sigma = required("sigma"), xi = required("xi"), phi = required("phi"),
             eta = required("eta_r"), f = required("f");
+  // The paper's three types, and those of more size classes whose f_ij the table has.
+  int types = contact_types(2);
+  while (types < kMostContactTypes && t.column(std::string("f_") + contact_type_name(types)) >= 0)
+    ++types;
   std::vector<FlowCurvePoint> out;
   for (std::size_t r = 0; r < t.rows.size(); ++r) {
     auto optional = [&](const std::string& name) {
@@ -172,12 +191,12 @@ std::vector<FlowCurvePoint> parse_flow_curve(std::string_view text,
     p.f = csv_number(t, path, r, f);
     p.eta_r_sem = optional("eta_r_sem");
     p.f_sem = optional("f_sem");
-    const char* types[3] = {"f_11", "f_12", "f_22"};
-    for (std::size_t k = 0; k < 3; ++k) {
-      p.f_ij[k] = optional(types[k]);
-      p.f_ij_sem[k] = optional(std::string(types[k]) + "_sem");
+    p.contact_types = types;
+    for (std::size_t k = 0; k < static_cast<std::size_t>(types); ++k) {
+      const std::string type = contact_type_name(static_cast<int>(k));
+      p.f_ij[k] = optional("f_" + type);
+      p.f_ij_sem[k] = optional("f_" + type + "_sem");
       // The frictional contacts' stress of the type: their normal part and all the tangential.
-      const std::string type = std::string(types[k]).substr(2);
       const std::string normal = "sigma_xz_contact_normal_frictional_" + type;
       const std::string tangential = "sigma_xz_contact_tangential_" + type;
       p.frictional_stress[k] = optional(normal) + optional(tangential);
@@ -202,9 +221,10 @@ std::vector<FlowCurvePoint> parse_flow_curve(std::string_view text,
     check("xi", p.xi, fraction(p.xi), "a small-particle volume fraction in [0, 1]");
     check("phi", p.phi, p.phi > 0.0 && p.phi < 0.74, "a volume fraction in (0, 0.74)");
     check("f", p.f, fraction(p.f), "a fraction in [0, 1]");
-    for (std::size_t k = 0; k < 3; ++k) {
-      check(types[k], p.f_ij[k], fraction(p.f_ij[k]), "a fraction in [0, 1]");
-      check((std::string(types[k]) + "_sem").c_str(), p.f_ij_sem[k], p.f_ij_sem[k] >= 0.0,
+    for (std::size_t k = 0; k < static_cast<std::size_t>(types); ++k) {
+      const std::string column = std::string("f_") + contact_type_name(static_cast<int>(k));
+      check(column.c_str(), p.f_ij[k], fraction(p.f_ij[k]), "a fraction in [0, 1]");
+      check((column + "_sem").c_str(), p.f_ij_sem[k], p.f_ij_sem[k] >= 0.0,
             "a standard error >= 0");
     }
     check("eta_r_sem", p.eta_r_sem, p.eta_r_sem >= 0.0, "a standard error >= 0");

@@ -23,7 +23,7 @@ double wyart_cates_jamming_fraction(double f, double phi_0, double phi_m) {
 double polydisperse_fraction(const ByContactType& f, const ByContactType& kappa,
                              const ByContactType& f_infinity) {
   double sum = 0.0;
-  for (std::size_t t = 0; t < 3; ++t)
+  for (std::size_t t = 0; t < f.size(); ++t)
     if (f_infinity[t] > 0.0) sum += kappa[t] / f_infinity[t] * f[t];
   return sum;
 }

@@ -30,6 +30,37 @@ double extended_misfit(std::span<const FlowCurvePoint> points, double phi_0, dou
   return sum;
 }
 
+// Golden-section minimum of a function on [a, b].
+template <class F>
+double golden_minimum(F f, double a, double b, int iterations = 80) {
+  const double g = 0.5 * (std::sqrt(5.0) - 1.0);
+  double c = b - g * (b - a), d = a + g * (b - a);
+  double fc = f(c), fd = f(d);
+  for (int i = 0; i < iterations; ++i) {
+    if (fc < fd) {
+      b = d, d = c, fd = fc;
+      c = b - g * (b - a), fc = f(c);
+    } else {
+      a = c, c = d, fc = fd;
+      d = a + g * (b - a), fd = f(d);
+    }
+  }
+  return 0.5 * (a + b);
+}
+
+// Grid then golden section: robust to a misfit with several dips.
+template <class F>
+double global_minimum(F f, double a, double b, int grid = 200, int iterations = 80) {
+  double best = a, best_value = std::numeric_limits<double>::infinity();
+  for (int i = 0; i <= grid; ++i) {
+    const double x = a + (b - a) * i / grid;
+    const double v = f(x);
+    if (v < best_value) best_value = v, best = x;
+  }
+  const double h = (b - a) / grid;
+  return golden_minimum(f, std::max(a, best - h), std::min(b, best + h), iterations);
+}
+
 double rms(double sum_squares, std::size_t n) {
   return n > 0 ? std::sqrt(sum_squares / static_cast<double>(n)) : kNaN;
 }
@@ -45,11 +76,11 @@ StressShares shares_of(const ByContactType& parts, const ByContactType& errors) 
     s.error.fill(kNaN);
     return s;
   }
-  for (std::size_t t = 0; t < 3; ++t) {
+  for (std::size_t t = 0; t < kMostContactTypes; ++t) {
     s.share[t] = parts[t] / total;
     // d share_t / d a_u = (delta_tu - share_t) / total.
     double variance = 0.0;
-    for (std::size_t u = 0; u < 3; ++u) {
+    for (std::size_t u = 0; u < kMostContactTypes; ++u) {
       const double d = ((t == u ? 1.0 : 0.0) - s.share[t]) / total;
       variance += d * d * errors[u] * errors[u];
     }
@@ -100,7 +131,7 @@ WyartCatesFit fit_once(std::span<const FlowCurvePoint> points, double plateau_to
   r.phi_m = jamming_fraction_from_viscosity(r.phi, r.eta_m);
   r.f_infinity = high.f_ij;
   r.kappa = fit_kappa(points, r.phi_0, r.phi_m, r.f_infinity);
-  for (std::size_t t = 0; t < 3; ++t)
+  for (std::size_t t = 0; t < kMostContactTypes; ++t)
     r.delta[t] = r.f_infinity[t] > 0.0 ? r.kappa[t] / r.f_infinity[t] : kNaN;
   const StressShares stress = shares_of(high.frictional_stress, high.frictional_stress_sem);
   r.kappa_predicted = stress.share;
@@ -132,12 +163,84 @@ WyartCatesFit fit_once(std::span<const FlowCurvePoint> points, double plateau_to
   return r;
 }
 
+// kappa on the simplex over more than three active types, where a grid is too large: from the
+// centre and from plain WC's weights, weight moves between two types at a time along the best
+// of a line search over their pair's sum (a coordinate descent that stays on the simplex), until
+// a sweep over all pairs gains nothing.
+ByContactType fit_kappa_by_transfers(std::span<const FlowCurvePoint> points, double phi_0,
+                                     double phi_m, const ByContactType& f_infinity,
+                                     const std::vector<std::size_t>& active) {
+  const auto misfit = [&](const ByContactType& kappa) {
+    return extended_misfit(points, phi_0, phi_m, kappa, f_infinity);
+  };
+  std::vector<ByContactType> starts;
+  ByContactType centre{};
+  for (std::size_t t : active) centre[t] = 1.0 / static_cast<double>(active.size());
+  starts.push_back(centre);
+  // and plain WC's weights (kappa = f_infinity, Delta = 1).
+  ByContactType plain{};
+  double f_sum = 0.0;
+  for (std::size_t t : active) f_sum += f_infinity[t];
+  for (std::size_t t : active) plain[t] = f_infinity[t] / f_sum;
+  starts.push_back(plain);
+  ByContactType best{};
+  double best_misfit = std::numeric_limits<double>::infinity();
+  for (ByContactType kappa : starts) {
+    double current = misfit(kappa);
+    for (int sweep = 0; sweep < 200; ++sweep) {
+      const double before = current;
+      const ByContactType previous = kappa;
+      for (std::size_t a = 0; a < active.size(); ++a)
+        for (std::size_t b = a + 1; b < active.size(); ++b) {
+          const std::size_t ta = active[a], tb = active[b];
+          const double sum = kappa[ta] + kappa[tb];
+          if (!(sum > 0.0)) continue;
+          const auto along = [&](double x) {
+            ByContactType k = kappa;
+            k[ta] = x;
+            k[tb] = sum - x;
+            return misfit(k);
+          };
+          const double x = global_minimum(along, 0.0, sum, 6, 50);
+          if (along(x) < current) {
+            kappa[ta] = x;
+            kappa[tb] = sum - x;
+            current = along(x);
+          }
+        }
+      // Coordinate steps zigzag along a valley of correlated weights: extrapolate along the
+      // sweep's whole step, as far as the simplex allows (its sum is unchanged).
+      ByContactType step{};
+      double reach = 8.0;
+      for (std::size_t t : active) {
+        step[t] = kappa[t] - previous[t];
+        if (step[t] < 0.0) reach = std::min(reach, kappa[t] / -step[t]);
+      }
+      const auto beyond = [&](double s) {
+        ByContactType k = kappa;
+        for (std::size_t t : active) k[t] = std::max(0.0, kappa[t] + s * step[t]);
+        return misfit(k);
+      };
+      if (reach > 0.0) {
+        const double s = golden_minimum(beyond, 0.0, reach, 50);
+        if (beyond(s) < current) {
+          for (std::size_t t : active) kappa[t] = std::max(0.0, kappa[t] + s * step[t]);
+          current = beyond(s);
+        }
+      }
+      if (!(current < before - 1e-15 * std::max(1.0, before))) break;
+    }
+    if (current < best_misfit) best_misfit = current, best = kappa;
+  }
+  return best;
+}
+
 }  // namespace
 
 ByContactType fit_kappa(std::span<const FlowCurvePoint> points, double phi_0, double phi_m,
                         const ByContactType& f_infinity) {
   std::vector<std::size_t> active;
-  for (std::size_t t = 0; t < 3; ++t)
+  for (std::size_t t = 0; t < kMostContactTypes; ++t)
     if (f_infinity[t] > 0.0) active.push_back(t);
   ByContactType best{};
   if (active.empty()) return best;
@@ -145,6 +248,7 @@ ByContactType fit_kappa(std::span<const FlowCurvePoint> points, double phi_0, do
     best[active[0]] = 1.0;
     return best;
   }
+  if (active.size() > 3) return fit_kappa_by_transfers(points, phi_0, phi_m, f_infinity, active);
   // kappa on the simplex through its first (active.size() - 1) free coordinates; the search
   // box around the current best shrinks tenfold twice.
   double best_misfit = std::numeric_limits<double>::infinity();
@@ -190,13 +294,13 @@ WyartCatesFit fit_wyart_cates(std::span<const FlowCurvePoint> input,
             [](const FlowCurvePoint& a, const FlowCurvePoint& b) { return a.sigma < b.sigma; });
   WyartCatesFit r = fit_once(points, settings.plateau_tolerance);
   r.phi_0_error = r.phi_m_error = kNaN;
-  for (std::size_t t = 0; t < 3; ++t) r.kappa_error[t] = r.delta_error[t] = kNaN;
+  for (std::size_t t = 0; t < kMostContactTypes; ++t) r.kappa_error[t] = r.delta_error[t] = kNaN;
   if (settings.bootstrap_samples < 2) return r;
 
   std::mt19937_64 rng(settings.seed);
   std::normal_distribution<double> normal(0.0, 1.0);
   std::vector<double> phi_0s, phi_ms;
-  std::array<std::vector<double>, 3> kappas, deltas;
+  std::array<std::vector<double>, kMostContactTypes> kappas, deltas;
   std::vector<FlowCurvePoint> drawn = points;
   for (int b = 0; b < settings.bootstrap_samples; ++b) {
     for (std::size_t k = 0; k < points.size(); ++k) {
@@ -204,7 +308,7 @@ WyartCatesFit fit_wyart_cates(std::span<const FlowCurvePoint> input,
       auto& q = drawn[k];
       q.eta_r = p.eta_r * std::exp(normal(rng) * p.eta_r_sem / p.eta_r);
       double f = 0.0;
-      for (std::size_t t = 0; t < 3; ++t) {
+      for (std::size_t t = 0; t < kMostContactTypes; ++t) {
         q.f_ij[t] = p.f_ij[t] > 0.0 ? std::max(0.0, p.f_ij[t] + normal(rng) * p.f_ij_sem[t]) : 0.0;
         f += q.f_ij[t];
       }
@@ -213,7 +317,7 @@ WyartCatesFit fit_wyart_cates(std::span<const FlowCurvePoint> input,
     const WyartCatesFit s = fit_once(drawn, settings.plateau_tolerance);
     phi_0s.push_back(s.phi_0);
     phi_ms.push_back(s.phi_m);
-    for (std::size_t t = 0; t < 3; ++t) {
+    for (std::size_t t = 0; t < kMostContactTypes; ++t) {
       kappas[t].push_back(s.kappa[t]);
       deltas[t].push_back(s.delta[t]);
     }
@@ -230,7 +334,7 @@ WyartCatesFit fit_wyart_cates(std::span<const FlowCurvePoint> input,
   };
   r.phi_0_error = spread(phi_0s);
   r.phi_m_error = spread(phi_ms);
-  for (std::size_t t = 0; t < 3; ++t) {
+  for (std::size_t t = 0; t < kMostContactTypes; ++t) {
     r.kappa_error[t] = r.f_infinity[t] > 0.0 ? spread(kappas[t]) : kNaN;
     r.delta_error[t] = r.f_infinity[t] > 0.0 ? spread(deltas[t]) : kNaN;
   }
@@ -251,37 +355,6 @@ double interpolate_f(std::span<const FlowCurvePoint> sorted, double s) {
 }
 
 namespace {
-
-// Golden-section minimum of a function on [a, b].
-template <class F>
-double golden_minimum(F f, double a, double b, int iterations = 80) {
-  const double g = 0.5 * (std::sqrt(5.0) - 1.0);
-  double c = b - g * (b - a), d = a + g * (b - a);
-  double fc = f(c), fd = f(d);
-  for (int i = 0; i < iterations; ++i) {
-    if (fc < fd) {
-      b = d, d = c, fd = fc;
-      c = b - g * (b - a), fc = f(c);
-    } else {
-      a = c, c = d, fc = fd;
-      d = a + g * (b - a), fd = f(d);
-    }
-  }
-  return 0.5 * (a + b);
-}
-
-// Grid then golden section: robust to a misfit with several dips.
-template <class F>
-double global_minimum(F f, double a, double b, int grid = 200) {
-  double best = a, best_value = std::numeric_limits<double>::infinity();
-  for (int i = 0; i <= grid; ++i) {
-    const double x = a + (b - a) * i / grid;
-    const double v = f(x);
-    if (v < best_value) best_value = v, best = x;
-  }
-  const double h = (b - a) / grid;
-  return golden_minimum(f, std::max(a, best - h), std::min(b, best + h));
-}
 
 double curve_misfit(const ExperimentalCurve& c, const std::vector<FlowCurvePoint>& sorted,
                     double sigma0, double phi_0, double lambda) {

@@ -31,6 +31,12 @@ double Particles::polydispersity() const {
   return std::sqrt(variance) / mean;
 }
 
+int Particles::labels() const {
+  int most = 2;
+  for (const Species s : species) most = std::max(most, species_label(s));
+  return most;
+}
+
 namespace {
 
 // All 17 digits: an edge and a radius that differ in the last place must look different.
@@ -51,7 +57,11 @@ void label_size_classes(Particles& particles, std::span<const double> edges) {
                        "[" + exact(edges.front()) + ", ..., " + exact(edges.back()) + "]",
                        "edges whose classes hold every radius (sphere " + std::to_string(k) +
                            " has radius " + exact(a) + " a)");
-    particles.species[k] = edges.size() == 3 && a >= edges[1] ? Species::large : Species::small;
+    // The class counted from the smallest: the last edge closes the largest class.
+    const auto upper = std::upper_bound(edges.begin() + 1, edges.end() - 1, a);
+    const int from_smallest = static_cast<int>(upper - (edges.begin() + 1));
+    const int classes = static_cast<int>(edges.size()) - 1;
+    particles.species[k] = static_cast<Species>(std::max(classes, 2) - from_smallest);
   }
 }
 

@@ -39,15 +39,16 @@ double seconds_since(Clock::time_point t0) {
 }
 
 // The composition a configuration holds, which the flow curve reports as a run's xi and phi when
-// the scene has no small_fraction.
+// the scene has no small_fraction. "small" is the smallest size class (label 2 of two).
 nlohmann::json composition_json(const Configuration& c) {
   double small_volume = 0.0, volume = 0.0;
   int small = 0;
+  const auto smallest = static_cast<Species>(c.particles.labels());
   for (std::size_t k = 0; k < c.particles.size(); ++k) {
     const double a = c.particles.radius[k];
     const double v = 4.0 / 3.0 * std::numbers::pi * a * a * a;
     volume += v;
-    if (c.particles.species[k] == Species::small) {
+    if (c.particles.species[k] == smallest) {
       small_volume += v;
       ++small;
     }

@@ -24,16 +24,16 @@ std::vector<std::pair<std::string, double>> timeseries_entries(const Observation
                      {"pressure", pressure(total)},
                      {"Z", contact_number(o)},
                      {"contacts", static_cast<double>(o.contacts)}});
-  for (int t = 0; t < 3; ++t)
+  for (int t = 0; t < o.contact_types; ++t)
     e.emplace_back(std::string("contacts_") + contact_type_name(t),
                    static_cast<double>(o.contacts_by_type[static_cast<std::size_t>(t)]));
   if (o.has_friction) {
     const ContactFractions f = contact_fractions(o);
-    for (int t = 0; t < 3; ++t)
+    for (int t = 0; t < o.contact_types; ++t)
       e.emplace_back(std::string("frictional_") + contact_type_name(t),
                      static_cast<double>(o.frictional_by_type[static_cast<std::size_t>(t)]));
     e.emplace_back("f", f.f);
-    for (int t = 0; t < 3; ++t)
+    for (int t = 0; t < o.contact_types; ++t)
       e.emplace_back(std::string("f_") + contact_type_name(t),
                      f.f_by_type[static_cast<std::size_t>(t)]);
     e.emplace_back("sliding_fraction", f.sliding_fraction);
@@ -41,7 +41,7 @@ std::vector<std::pair<std::string, double>> timeseries_entries(const Observation
   // By contact type (M9): each pair part's sigma_xz and pressure, with friction the frictional
   // contacts' share of each (all of the tangential part is theirs), Z_ij and the fabric.
   for (const TypedStressPart& part : o.typed_stress_parts) {
-    for (int t = 0; t < 3; ++t) {
+    for (int t = 0; t < o.contact_types; ++t) {
       const std::string type = contact_type_name(t);
       const Mat3& stress = part.by_type[static_cast<std::size_t>(t)];
       e.emplace_back("sigma_xz_" + part.name + "_" + type, stress(kFlow, kGradient));
@@ -52,7 +52,7 @@ std::vector<std::pair<std::string, double>> timeseries_entries(const Observation
       e.emplace_back("pressure_" + part.name + "_frictional_" + type, pressure(fs));
     }
   }
-  for (int t = 0; t < 3; ++t) {
+  for (int t = 0; t < o.contact_types; ++t) {
     const std::size_t k = static_cast<std::size_t>(t);
     e.emplace_back(std::string("Z_") + contact_type_name(t),
                    o.particles ? 2.0 * static_cast<double>(o.contacts_by_type[k]) /

@@ -409,8 +409,8 @@ TEST(CriticalLoad, FrictionFractionsByContactTypeOnAHandMadeConfiguration) {
   SuspensionDynamics system(c, scene, NeighbourSettings{0.5});
   const Observation o = system.observe(0.0, system.initial_state());
   EXPECT_EQ(o.contacts, 3u);
-  EXPECT_EQ(o.contacts_by_type, (std::array<std::size_t, 3>{1, 1, 1}));
-  EXPECT_EQ(o.frictional_by_type, (std::array<std::size_t, 3>{1, 0, 1}));
+  EXPECT_EQ(o.contacts_by_type, (ByType<std::size_t>{1, 1, 1}));
+  EXPECT_EQ(o.frictional_by_type, (ByType<std::size_t>{1, 0, 1}));
   const ContactFractions f = contact_fractions(o);
   EXPECT_DOUBLE_EQ(f.f, 2.0 / 3.0);
   EXPECT_DOUBLE_EQ(f.f_by_type[0], 1.0 / 3.0);

@@ -88,4 +88,58 @@ TEST(ContactTypeColumns, EachPartsTypesSumToItsTotalAtEveryOutput) {
       << "contacts lie along the compressional axis of shear: n_x n_z < 0";
 }
 
+TEST(ContactTypeColumns, ThreeSizeClassesGiveSixTypesFromTheRunToTheAnalysis) {
+  const fs::path d = fresh_dir("contact_type_columns_three_classes");
+  std::string scene = kScene;
+  const std::string bidisperse = "size_ratio = 0.5\nsmall_fraction = 0.5";
+  scene.replace(scene.find(bidisperse), bidisperse.size(),
+                "polydispersity = 0.2\nsize_class_edges = [0, 0.9, 1.1, 10]");
+  scene.replace(scene.find("count = 120"), 11, "count = 300");
+  std::ofstream(d / "scene.toml") << scene;
+  std::ofstream(d / "sweep.toml") << "base = \"scene.toml\"\ndirectory = \"runs\"\njobs = 2\n"
+                                     "[vary]\nshear_stress = [3, 30]\n";
+  const auto swept = run_cli("sweep " + (d / "sweep.toml").string());
+  ASSERT_EQ(swept.exit_code, 0) << swept.output;
+  const thicken::CsvTable table =
+      thicken::read_csv(d / "runs" / "runs" / "stress30" / "timeseries.csv");
+  ASSERT_GT(table.rows.size(), 10u);
+  const std::vector<std::string> types = {"11", "12", "22", "13", "23", "33"};
+  for (const std::string& part : {std::string("contact_normal"), std::string("hydrodynamic")}) {
+    const int total = table.column("sigma_xz_" + part);
+    ASSERT_GE(total, 0) << part;
+    for (std::size_t r = 0; r < table.rows.size(); ++r) {
+      double sum = 0.0;
+      for (const auto& t : types) {
+        const int k = table.column("sigma_xz_" + part + "_" + t);
+        ASSERT_GE(k, 0) << part << t;
+        sum += std::stod(table.rows[r][k]);
+      }
+      const double expected = std::stod(table.rows[r][total]);
+      EXPECT_NEAR(sum, expected, 1e-12 * std::max(1.0, std::abs(expected))) << part << r;
+    }
+  }
+  EXPECT_LT(table.column("Z_14"), 0);  // three classes: no fourth label
+  const thicken::CsvTable curve = thicken::read_csv(d / "runs" / "flowcurve.csv");
+  for (const auto& t : types)
+    for (const std::string prefix : {"f_", "Z_", "fabric_xz_", "sigma_xz_contact_tangential_"})
+      EXPECT_GE(curve.column(prefix + t), 0) << prefix + t;
+  const auto analyzed = run_cli("analyze " + (d / "runs" / "flowcurve.csv").string() +
+                                " --bootstrap 0 --out " + (d / "analysis").string());
+  ASSERT_EQ(analyzed.exit_code, 0) << analyzed.output;
+  EXPECT_NE(analyzed.output.find("kappa (11,12,22,13,23,33)"), std::string::npos)
+      << analyzed.output;
+  const auto analysis = nlohmann::json::parse(std::ifstream(d / "analysis" / "analysis.json"));
+  ASSERT_EQ(analysis.size(), 1u);
+  double sum = 0.0;
+  for (const auto& t : types) {
+    ASSERT_TRUE(analysis[0]["kappa"].contains(t)) << t;
+    sum += analysis[0]["kappa"][t].get<double>();
+  }
+  EXPECT_NEAR(sum, 1.0, 1e-9);
+  const thicken::CsvTable fits = thicken::read_csv(d / "analysis" / "analysis.csv");
+  for (const std::string column : {"kappa_33", "kappa_predicted_13_error", "f_inf_23"})
+    EXPECT_GE(fits.column(column), 0) << column;
+  fs::remove_all(d);
+}
+
 }  // namespace

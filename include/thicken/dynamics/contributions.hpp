@@ -10,6 +10,7 @@
 
 #include "thicken/core/lees_edwards_box.hpp"
 #include "thicken/core/vector.hpp"
+#include "thicken/dynamics/observation.hpp"
 #include "thicken/neighbours/neighbour_list.hpp"
 #include "thicken/scene/particles.hpp"
 #include "thicken/terms/interaction_term.hpp"
@@ -25,11 +26,11 @@ struct Contributions {
   std::vector<PairHydrodynamics> hydrodynamics;   // pairs within range of a resistance term
   std::vector<std::uint32_t> hydrodynamics_term;  // index into pair_terms of each entry above
   std::size_t contacts = 0;                       // pairs with h < 0
-  std::array<std::size_t, 3> contacts_by_type{};  // by contact_type: 11, 12, 22
+  ByType<std::size_t> contacts_by_type{};         // by contact_type
   double largest_overlap = 0.0;                   // max over pairs of -h, 0 if none
-  // Per pair term, the virial split by contact type (11, 12, 22): only when reset asked for it
-  // (an observation), empty otherwise.
-  std::vector<std::array<Mat3, 3>> virial_by_type;
+  // Per pair term, the virial split by contact type: only when reset asked for it (an
+  // observation), empty otherwise.
+  std::vector<ByType<Mat3>> virial_by_type;
 
   void reset(std::size_t particles, std::size_t pair_terms, bool split_virial_by_type = false);
 };

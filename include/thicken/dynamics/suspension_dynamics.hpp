@@ -144,10 +144,10 @@ class SuspensionDynamics final : public OdeSystem {
   // The stresslet sum of term's pairs (M7), and into by_type its split by contact type; over the
   // pairs in *only (sorted) if given, else over all.
   Mat3 stresslet_sum(std::size_t term, const Eigen::VectorXd& velocity, const Mat3& e,
-                     std::array<Mat3, 3>& by_type,
+                     ByType<Mat3>& by_type,
                      const std::vector<NeighbourPair>* only = nullptr) const;
   // <n_x n_z> over the contacts of each type at y (0 for a type with none).
-  std::array<double, 3> contact_fabric_xz(std::span<const double> y) const;
+  ByType<double> contact_fabric_xz(std::span<const double> y) const;
   // The centres and the strain; the laws' slices follow.
   std::size_t head_dimension() const { return 3 * particles_.size() + 1; }
   // Calls f(law, its slice's offset in y, its first root function) for each law, in order.

@@ -1,8 +1,9 @@
 #pragma once
 // flowcurve.csv: one row per run of a sweep, its steady-state means and standard errors (M9).
 // Columns: run, control ("stress" or "rate"), control_value, xi, phi, seed, then for each
-// observable X in sigma (sigma_xz / sigma0), eta_r, f, f_11, f_12, f_22, Z, N1, N2, pressure,
-// shear_rate the pair X, X_sem; then steady (1 if eta_r and f passed the steady-state check, else
+// observable X in sigma (sigma_xz / sigma0), eta_r, f, f_11, f_12, f_22 (and f_13, ... with more
+// size classes), Z, N1, N2, pressure, shear_rate and the by-type columns, the pair X, X_sem; then
+// steady (1 if eta_r and f passed the steady-state check, else
 // 0) and wall_seconds. Empty cells are quantities a run did not measure.
 #include <filesystem>
 #include <string>
@@ -21,8 +22,11 @@ struct FlowCurveRow {
   RunSummary summary;  // the run's summary.json
 };
 
-// The observables of the table, in column order (each followed by its _sem column).
-const std::vector<std::string>& flow_curve_observables();
+// The observables of the table for a number of contact types (3 for two size classes), in
+// column order (each followed by its _sem column).
+std::vector<std::string> flow_curve_observables(int contact_types);
+// The contact types a run's summary has (from its Z_ij means; at least the paper's 3).
+int contact_types_of(const RunSummary& summary);
 
 // Writes the table (to a temporary file, then renamed: a reader never sees half a table).
 void write_flow_curve(const std::filesystem::path& path, const std::vector<FlowCurveRow>& rows);

@@ -10,8 +10,8 @@ namespace thicken {
 
 struct ContactFractions {
   double f = 0.0;
-  std::array<double, 3> f_by_type{};  // f_11, f_12, f_22
-  double sliding_fraction = 0.0;      // sliding / frictional contacts
+  ByType<double> f_by_type{};     // f_11, f_12, f_22, ... (Observation::contact_types of them)
+  double sliding_fraction = 0.0;  // sliding / frictional contacts
 };
 
 // Zero fractions when there are no contacts (or no frictional ones, for the sliding fraction).

@@ -7,6 +7,7 @@
 
 #include "thicken/core/units.hpp"
 #include "thicken/dynamics/suspension_dynamics.hpp"
+#include "thicken/rheology/contact_statistics.hpp"
 
 namespace thicken {
 namespace {
@@ -49,7 +50,7 @@ TEST(ContactTypeStress, EachTypesPartIsItsPairsAndThePartsSumToTheTotals) {
     y[k + 2] = -1e-3;
   }
   const Observation o = system.observe(0.0, y);
-  ASSERT_EQ(o.contacts_by_type, (std::array<std::size_t, 3>{1, 1, 1}));
+  ASSERT_EQ(o.contacts_by_type, (ByType<std::size_t>{1, 1, 1}));
   ASSERT_EQ(o.frictional_pairs.size(), 3u);
   EXPECT_TRUE(std::is_sorted(o.frictional_pairs.begin(), o.frictional_pairs.end()));
 
@@ -85,6 +86,64 @@ TEST(ContactTypeStress, EachTypesPartIsItsPairsAndThePartsSumToTheTotals) {
   EXPECT_NEAR(o.fabric_xz[0], 0.0, 1e-15);
   EXPECT_NEAR(o.fabric_xz[1], 0.0, 1e-15);
   EXPECT_NEAR(o.fabric_xz[2], 0.5, 1e-12);
+}
+
+TEST(ContactTypeStress, ThreeSizeClassesGiveSixTypesThatSumToTheTotals) {
+  // Six isolated pairs, one of each type of the labels 1, 2, 3 (radii 3, 2, 1), each pair along
+  // its own direction with an overlap of 0.02.
+  const double L = 80.0, kn = 100.0;
+  const double radius[] = {0.0, 3.0, 2.0, 1.0};
+  const int labels[6][2] = {{1, 1}, {1, 2}, {2, 2}, {1, 3}, {2, 3}, {3, 3}};
+  Configuration c{Particles{}, LeesEdwardsBox(L), 0.0, 0.0};
+  std::vector<Vec3> separations;
+  for (int k = 0; k < 6; ++k) {
+    const Vec3 at(10.0 + 12.0 * k, 40.0, 40.0);
+    const Vec3 n = Vec3(1.0, 0.3 * k, 1.0 - 0.2 * k).normalized();
+    const double reach = radius[labels[k][0]] + radius[labels[k][1]] - 0.02;
+    c.particles.add(at, radius[labels[k][0]], static_cast<Species>(labels[k][0]));
+    c.particles.add(at + reach * n, radius[labels[k][1]], static_cast<Species>(labels[k][1]));
+    separations.push_back(reach * n);
+  }
+  Scene scene;
+  scene.control = RateControl{1.0};
+  FrictionParams friction;
+  friction.critical_load = 1e-3;  // every contact frictional
+  scene.terms = {StokesDragParams{}, ContactSpringParams{kn}, LubricationParams{}, friction};
+  SuspensionDynamics system(c, scene, NeighbourSettings{0.5});
+  const Observation o = system.observe(0.0, system.initial_state());
+  ASSERT_EQ(o.contact_types, 6);
+  for (int k = 0; k < 6; ++k) {
+    const auto t = static_cast<std::size_t>(
+        contact_type(static_cast<Species>(labels[k][0]), static_cast<Species>(labels[k][1])));
+    EXPECT_EQ(t, static_cast<std::size_t>(k));  // the pairs were listed in type order
+    EXPECT_EQ(o.contacts_by_type[t], 1u) << k;
+    EXPECT_EQ(o.frictional_by_type[t], 1u) << k;
+  }
+  const double scale = 1.0 / (c.box.volume() * units::sigma0);
+  const TypedStressPart& normal = part_named(o, "contact_normal");
+  for (std::size_t t = 0; t < 6; ++t) {
+    const Vec3& r = separations[t];
+    const Mat3 w = r * (-kn * 0.02 * r.normalized()).transpose();
+    const Mat3 expected = scale * 0.5 * (w + w.transpose());
+    EXPECT_LT((normal.by_type[t] - expected).norm(), 1e-12 * expected.norm()) << t;
+  }
+  for (const char* name : {"contact_normal", "hydrodynamic"}) {
+    const TypedStressPart& typed = part_named(o, name);
+    Mat3 sum = Mat3::Zero();
+    for (std::size_t t = 0; t < 6; ++t) {
+      EXPECT_GT(typed.by_type[t].norm(), 0.0) << name << t;
+      sum += typed.by_type[t];
+    }
+    const Mat3& total = total_named(o, name);
+    EXPECT_LT((sum - total).norm(), 1e-12 * total.norm()) << name;
+  }
+  const ContactFractions f = contact_fractions(o);
+  double f_sum = 0.0;
+  for (std::size_t t = 0; t < 6; ++t) {
+    EXPECT_DOUBLE_EQ(f.f_by_type[t], 1.0 / 6.0) << t;
+    f_sum += f.f_by_type[t];
+  }
+  EXPECT_DOUBLE_EQ(f_sum, f.f);
 }
 
 TEST(ContactTypeStress, BelowTheCriticalLoadNoContactIsFrictionalAndTheSharesAreZero) {

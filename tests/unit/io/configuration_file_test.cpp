@@ -15,14 +15,15 @@ TEST(ConfigurationFile, RoundTripIsExact) {
   Configuration c{Particles{}, LeesEdwardsBox(12.345678901234567), 0.1 + 0.2, 1.0 / 3.0};
   c.particles.add(Vec3(0.1, 1.0 / 7.0, 11.9999999999), 1.0, Species::small);
   c.particles.add(Vec3(3.0, 4.0, 5.0), 4.0, Species::large);
+  c.particles.add(Vec3(6.0, 4.0, 5.0), 0.5, static_cast<Species>(kMostSizeClasses));
   const fs::path p = fs::temp_directory_path() / "thicken_roundtrip.xyz";
   write_configuration_file(p, c);
   const Configuration r = read_configuration_file(p);
   EXPECT_EQ(r.box.edge(), c.box.edge());
   EXPECT_EQ(r.strain, c.strain);
   EXPECT_EQ(r.time, c.time);
-  ASSERT_EQ(r.particles.size(), 2u);
-  for (std::size_t i = 0; i < 2; ++i) {
+  ASSERT_EQ(r.particles.size(), 3u);
+  for (std::size_t i = 0; i < 3; ++i) {
     EXPECT_EQ(r.particles.position[i], c.particles.position[i]);
     EXPECT_EQ(r.particles.radius[i], c.particles.radius[i]);
     EXPECT_EQ(r.particles.species[i], c.particles.species[i]);
@@ -44,7 +45,8 @@ TEST(ConfigurationFile, MalformedFilesNameTheLine) {
   const std::string head =
       "2\nLattice=\"10 0 0 0 10 0 0 0 10\" Properties=species:I:1:pos:R:3:radius:R:1 strain=0\n";
   expect_refused(head + "2 1 1 1 1\n", "file ends inside a frame");
-  expect_refused(head + "2 1 1 1 1\n3 2 2 2 1\n", "species 3");
+  expect_refused(head + "2 1 1 1 1\n5 2 2 2 1\n", "species 5");  // labels 1 to kMostSizeClasses
+  expect_refused(head + "2 1 1 1 1\n0 2 2 2 1\n", "species 0");
   expect_refused(head + "2 1 1 1 1\n2 2 2 2 -1\n", "radius -1");
   expect_refused(head + "2 1 1 1 1\n2 2 x 2 1\n", ":4:");
   expect_refused(

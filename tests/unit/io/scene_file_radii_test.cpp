@@ -79,9 +79,9 @@ TEST(SceneFileRadii, RefusesABadDistribution) {
                       "particles.size_class_edges", "[]"));
   EXPECT_TRUE(refused(scene_with("count = 100\npolydispersity = 0.2\nsize_class_edges = [2, 1]"),
                       "particles.size_class_edges", "[2, 1]"));
-  EXPECT_TRUE(
-      refused(scene_with("count = 100\npolydispersity = 0.2\nsize_class_edges = [0, 1, 2, 3]"),
-              "particles.size_class_edges", "[0, 1, 2, 3]"));
+  EXPECT_TRUE(refused(
+      scene_with("count = 100\npolydispersity = 0.2\nsize_class_edges = [0, 1, 2, 3, 4, 5]"),
+      "particles.size_class_edges", "[0, 1, 2, 3, 4, 5]"));
 }
 
 TEST(SceneFileRadii, ReadsARadiiFileAndRefusesABadOne) {

@@ -28,30 +28,36 @@ TEST(WyartCates, FormulasAgreeWithHandValues) {
               1e-12);
 }
 
-// A flow curve whose f_ij rise as sigmoids at onsets 0.1, 1, 10 (11 first, as in the paper) to
-// f_infinity, with eta_r from the extended model with the given kappa, and relative noise.
+// A flow curve whose f_ij rise as sigmoids at their onsets (by default 0.1, 1, 10: 11 first, as
+// in the paper) to f_infinity, with eta_r from the extended model with the given kappa, and
+// relative noise.
 std::vector<FlowCurvePoint> synthetic_curve(const ByContactType& f_infinity,
                                             const ByContactType& kappa, double phi_0, double phi_m,
-                                            double noise, std::uint64_t seed) {
+                                            double noise, std::uint64_t seed,
+                                            const ByContactType& onset = {0.1, 1.0, 10.0},
+                                            std::size_t types = 3) {
   std::mt19937_64 rng(seed);
   std::normal_distribution<double> normal(0.0, 1.0);
   const double phi = 0.53;
-  const ByContactType onset{0.1, 1.0, 10.0};
   std::vector<FlowCurvePoint> out;
   for (double log_s = -4.0; log_s <= 4.0 + 1e-9; log_s += 0.25) {
     FlowCurvePoint p;
     p.sigma = std::pow(10.0, log_s);
     p.phi = phi;
     p.f = 0.0;
-    for (std::size_t t = 0; t < 3; ++t) {
+    p.contact_types = static_cast<int>(types);
+    for (std::size_t t = 0; t < types; ++t) {
       const double x = p.sigma / onset[t];
       p.f_ij[t] = f_infinity[t] * x * x / (1.0 + x * x);
       p.f_ij_sem[t] = 0.01 * f_infinity[t];
       p.f += p.f_ij[t];
     }
     // The highest point is the high-stress limit by definition.
-    if (log_s > 4.0 - 1e-9)
-      p.f_ij = f_infinity, p.f = f_infinity[0] + f_infinity[1] + f_infinity[2];
+    if (log_s > 4.0 - 1e-9) {
+      p.f_ij = f_infinity;
+      p.f = 0.0;
+      for (double x : f_infinity) p.f += x;
+    }
     const double fp = polydisperse_fraction(p.f_ij, kappa, f_infinity);
     p.eta_r = divergence_viscosity(phi, wyart_cates_jamming_fraction(fp, phi_0, phi_m)) *
               std::exp(noise * normal(rng));
@@ -82,6 +88,36 @@ TEST(WyartCatesFit, RecoversKnownKappaAndJammingFractionsFromANoisyCurve) {
   // The extended model fits to the noise; plain WC (kappa = f_inf) does not.
   EXPECT_LT(fit.rms_log_error_extended, 0.03);
   EXPECT_GT(fit.rms_log_error_wc, 3.0 * fit.rms_log_error_extended);
+}
+
+TEST(WyartCatesFit, RecoversSixWeightsOfThreeSizeClasses) {
+  // Three size classes: types 11, 12, 22, 13, 23, 33 with onsets spread over three decades.
+  const ByContactType f_inf{0.05, 0.15, 0.2, 0.1, 0.25, 0.25};
+  const ByContactType kappa{0.35, 0.25, 0.1, 0.2, 0.1, 0.0};
+  const ByContactType onset{0.01, 0.05, 0.3, 0.1, 2.0, 20.0};
+  const auto points = synthetic_curve(f_inf, kappa, 0.64, 0.56, 0.0, 1, onset, 6);
+  WyartCatesFitSettings s;
+  s.bootstrap_samples = 0;
+  const WyartCatesFit fit = fit_wyart_cates(points, s);
+  double sum = 0.0;
+  for (std::size_t t = 0; t < 6; ++t) {
+    EXPECT_NEAR(fit.kappa[t], kappa[t], 0.02) << "type " << t;
+    EXPECT_GE(fit.kappa[t], 0.0);
+    sum += fit.kappa[t];
+  }
+  EXPECT_NEAR(sum, 1.0, 1e-12);
+  for (std::size_t t = 6; t < fit.kappa.size(); ++t) EXPECT_EQ(fit.kappa[t], 0.0);
+  EXPECT_LT(fit.rms_log_error_extended, 1e-3);
+  EXPECT_GT(fit.rms_log_error_wc, 0.05);
+  // With noise the bootstrap gives each weight an error; the weights stay near the truth.
+  s.bootstrap_samples = 10;
+  const WyartCatesFit noisy =
+      fit_wyart_cates(synthetic_curve(f_inf, kappa, 0.64, 0.56, 0.01, 2, onset, 6), s);
+  for (std::size_t t = 0; t < 6; ++t) {
+    EXPECT_NEAR(noisy.kappa[t], kappa[t], 0.1) << "type " << t;
+    EXPECT_TRUE(std::isfinite(noisy.kappa_error[t])) << "type " << t;
+  }
+  EXPECT_TRUE(std::isnan(noisy.kappa_error[6]));  // no fourth class
 }
 
 TEST(WyartCatesFit, DataMadeByPlainWyartCatesGiveDeltaOne) {

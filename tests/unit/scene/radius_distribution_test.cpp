@@ -120,6 +120,43 @@ TEST(SizeClasses, TwoClassesSplitAtTheMiddleEdge) {
   EXPECT_EQ(p.species[0], Species::large);
 }
 
+TEST(SizeClasses, MoreClassesAreLabelledFromTheLargest) {
+  Particles p;
+  for (double a : {0.5, 0.79, 0.8, 1.19, 1.2, 1.5, 2.0}) p.add(Vec3::Zero(), a, Species::small);
+  const std::vector<double> three = {0.5, 0.8, 1.2, 2.0};
+  label_size_classes(p, three);
+  const std::vector<int> expected = {3, 3, 2, 2, 1, 1, 1};
+  for (std::size_t k = 0; k < p.size(); ++k)
+    EXPECT_EQ(species_label(p.species[k]), expected[k]) << p.radius[k];
+  EXPECT_EQ(p.labels(), 3);
+  const std::vector<double> four = {0.5, 0.8, 1.2, 1.5, 2.0};
+  label_size_classes(p, four);
+  EXPECT_EQ(p.labels(), 4);
+  EXPECT_EQ(species_label(p.species[0]), 4);
+  EXPECT_EQ(species_label(p.species[5]), 1);  // 1.5: the last class's lower edge
+  EXPECT_EQ(species_label(p.species[4]), 2);
+}
+
+TEST(ContactTypes, KeepThePapersIndicesAndNameEveryPairOnce) {
+  EXPECT_EQ(contact_type(Species::large, Species::large), 0);
+  EXPECT_EQ(contact_type(Species::large, Species::small), 1);
+  EXPECT_EQ(contact_type(Species::small, Species::large), 1);
+  EXPECT_EQ(contact_type(Species::small, Species::small), 2);
+  EXPECT_EQ(contact_types(2), 3);
+  EXPECT_EQ(contact_types(kMostSizeClasses), kMostContactTypes);
+  std::vector<bool> seen(kMostContactTypes, false);
+  for (int i = 1; i <= kMostSizeClasses; ++i)
+    for (int j = i; j <= kMostSizeClasses; ++j) {
+      const int t = contact_type(static_cast<Species>(i), static_cast<Species>(j));
+      ASSERT_GE(t, 0);
+      ASSERT_LT(t, contact_types(j));  // a type of labels up to j is among the first of j labels
+      EXPECT_FALSE(seen[static_cast<std::size_t>(t)]) << i << j;
+      seen[static_cast<std::size_t>(t)] = true;
+      EXPECT_EQ(contact_type_name(t), std::to_string(i) + std::to_string(j));
+      EXPECT_EQ(contact_type(static_cast<Species>(j), static_cast<Species>(i)), t);
+    }
+}
+
 TEST(SizeClasses, ARadiusOutsideTheEdgesIsRefusedByName) {
   Particles p;
   for (double a : {0.5, 2.5}) p.add(Vec3::Zero(), a, Species::small);
