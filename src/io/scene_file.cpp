@@ -505,8 +505,8 @@ ParsedParticles parse_particles(const TableReader& top,
     const std::vector<double>& e = parsed.size_class_edges;
     const std::string written = t.written("size_class_edges");
     const std::string allowed = "between 2 and " + std::to_string(kMostSizeClassEdges) +
-                                " ascending radii (histogram bin edges: 1 to " + std::to_string(kMostSizeClasses) +
-                                " size classes)";
+                                " ascending radii (histogram bin edges: 1 to " +
+                                std::to_string(kMostSizeClasses) + " size classes)";
     if (e.size() < 2 || e.size() > kMostSizeClassEdges)
       t.refuse("size_class_edges", written, allowed);
     for (std::size_t k = 1; k < e.size(); ++k)

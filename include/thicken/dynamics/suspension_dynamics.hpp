@@ -144,8 +144,7 @@ class SuspensionDynamics final : public OdeSystem {
   // The stresslet sum of term's pairs (M7), and into by_type its split by contact type; over the
   // pairs in *only (sorted) if given, else over all.
   Mat3 stresslet_sum(std::size_t term, const Eigen::VectorXd& velocity, const Mat3& e,
-                     ByType<Mat3>& by_type,
-                     const std::vector<NeighbourPair>* only = nullptr) const;
+                     ByType<Mat3>& by_type, const std::vector<NeighbourPair>* only = nullptr) const;
   // <n_x n_z> over the contacts of each type at y (0 for a type with none).
   ByType<double> contact_fabric_xz(std::span<const double> y) const;
   // The centres and the strain; the laws' slices follow.
