@@ -26,6 +26,7 @@ LABELS = {
     "delta0.01": "lubrication delta 1e-2 (for 1e-3)",
     "max_gap0.25": "lubrication cutoff 0.25 (for 0.5)",
     "tangential_stiffness2857.142857142857": "k_t = 2/7 k_n (LAMMPS's gran/hooke default)",
+    "contact_relaxation_time0.001": "LF-DEM's contact dashpot in contact (relaxation time 1e-3)",
 }
 
 

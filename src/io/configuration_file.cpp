@@ -82,7 +82,10 @@ Configuration parse_configuration(std::string_view text, std::string_view origin
   };
   std::vector<std::string> lines;
   std::istringstream in{std::string(text)};
-  for (std::string s; std::getline(in, s);) lines.push_back(s);
+  for (std::string s; std::getline(in, s);) {
+    if (!s.empty() && s.back() == '\r') s.pop_back();  // a file saved with CRLF line ends
+    lines.push_back(s);
+  }
 
   // Find the last frame: frames are "N", comment, N lines.
   std::size_t start = 0, frame = std::string::npos, frame_count = 0;

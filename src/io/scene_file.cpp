@@ -347,7 +347,16 @@ class TableReader {
 
   std::string written(std::string_view key) const {
     const toml::node* found = node(key);
-    return found == nullptr ? "(missing)" : as_written(source_.text, *found);
+    if (found == nullptr) return "(missing)";
+    // A long value (a radii array of thousands) is shown by its start: the message names the key.
+    constexpr std::size_t kShown = 60;
+    std::string text = as_written(source_.text, *found);
+    if (text.size() > 2 * kShown) {
+      const std::size_t size = text.size();
+      text.resize(kShown);
+      text += "... (" + std::to_string(size) + " characters)";
+    }
+    return text;
   }
 
  private:

@@ -268,7 +268,8 @@ SweepPlan parse_sweep(std::string_view text, const std::filesystem::path& path) 
   for (const auto& run : plan.runs)
     if (!names.insert(run.name).second)
       throw InputError(path.string() + ": vary", run.name,
-                       "each run once (two [[vary]] tables give the same run)");
+                       "each run once (a value repeated in one list, or two [[vary]] tables "
+                       "that give the same run)");
   return plan;
 }
 

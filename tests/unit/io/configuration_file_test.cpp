@@ -31,6 +31,19 @@ TEST(ConfigurationFile, RoundTripIsExact) {
   fs::remove(p);
 }
 
+TEST(ConfigurationFile, ReadsAFileWithCrlfLineEnds) {
+  const fs::path p = fs::temp_directory_path() / "thicken_crlf.xyz";
+  std::ofstream(p, std::ios::binary)
+      << "2\r\nLattice=\"10 0 0 0 10 0 0 0 10\" Properties=species:I:1:pos:R:3:radius:R:1 "
+         "strain=0.5 time=2\r\n1 1 1 1 2\r\n2 5 5 5 1\r\n";
+  const Configuration c = read_configuration_file(p);
+  EXPECT_EQ(c.strain, 0.5);
+  EXPECT_EQ(c.time, 2.0);
+  ASSERT_EQ(c.particles.size(), 2u);
+  EXPECT_EQ(c.particles.radius[1], 1.0);
+  fs::remove(p);
+}
+
 TEST(ConfigurationFile, MalformedFilesNameTheLine) {
   const fs::path p = fs::temp_directory_path() / "thicken_bad.xyz";
   auto expect_refused = [&](const std::string& text, const std::string& fragment) {

@@ -71,6 +71,20 @@ TEST(SceneFileRadii, RefusesABadDistribution) {
   EXPECT_TRUE(refused(scene_with("count = 4\nradii = [1, 2]"), "particles.count", "4"));
   EXPECT_TRUE(
       refused(scene_with("polydispersity = 0.2\nradii = [1, 2]"), "particles.radii", "[1, 2]"));
+  // A long array is shown by its start and its length, not whole.
+  std::string many = "[1";
+  for (int k = 0; k < 2000; ++k) many += ", 1.5";
+  many += "]";
+  try {
+    parse(scene_with("polydispersity = 0.2\nradii = " + many));
+    ADD_FAILURE() << "a radii array beside polydispersity was accepted";
+  } catch (const thicken::InputError& e) {
+    const std::string message = e.what();
+    EXPECT_LT(message.size(), 600u) << message;
+    EXPECT_NE(message.find("particles.radii = [1, 1.5, 1.5"), std::string::npos) << message;
+    EXPECT_NE(message.find("(" + std::to_string(many.size()) + " characters)"), std::string::npos)
+        << message;
+  }
   EXPECT_TRUE(refused(scene_with("count = 100\npolydispersity = 0.2\nsize_ratio = 0.5"),
                       "particles.size_ratio", "0.5"));
   EXPECT_TRUE(refused(scene_with("count = 100\npolydispersity = 0.2\nsize_class_edges = [1]"),

@@ -149,6 +149,8 @@ TEST_F(SweepFile, AVaryTablesBaseAndLabelAreChecked) {
   EXPECT_TRUE(refused(error("[[vary]]\nname = \"a\"\nshear_stress = [1]\n"
                             "[[vary]]\nname = \"a\"\nshear_stress = [1]\n"),
                       "a_stress1 is not allowed: each run once"));
+  // So is a value repeated in one list, which the message names.
+  EXPECT_TRUE(refused(error("[vary]\nshear_stress = [1, 1]\n"), "a value repeated in one list"));
 }
 
 }  // namespace
