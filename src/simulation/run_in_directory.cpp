@@ -117,8 +117,10 @@ RunResult run_in_directory(const RunRequest& request, const RunOptions& run_opti
       // The start first: --force must not clear a directory that holds the run's own start.
       made = make_initial_configuration(*setup, &initial_report);
       prepare_output_directory(out, request.start != RunStart::fresh);
-    } catch (const InputError&) {
-      lock->release_and_remove_if_unused();  // refused before any output: leave nothing
+    } catch (...) {
+      // Refused or failed (a relaxation that does not converge, no memory) before any output:
+      // leave nothing, not a directory that holds only the lock.
+      lock->release_and_remove_if_unused();
       throw;
     }
     log << "thicken: " << made->particles.size() << " particles, box edge " << made->box.edge()

@@ -182,6 +182,23 @@ TEST(CliRun, PolydisperseScenesRunAndABadDistributionExitsWith2) {
   fs::remove_all(dir);
 }
 
+TEST(CliRun, AStartThatCannotBeBuiltLeavesNoDirectory) {
+  // phi = 0.73 of equal spheres: the relaxation cannot remove the overlaps (it gives up after
+  // its sweeps, about a second).
+  const fs::path dir = fresh_dir("unbuildable_start");
+  std::string text = kTinyScene;
+  const std::string particles =
+      "count = 80\nvolume_fraction = 0.4\nsize_ratio = 0.5\nsmall_fraction = 0.5";
+  text.replace(text.find(particles), particles.size(),
+               "count = 300\nvolume_fraction = 0.73\nsmall_fraction = 1.0");
+  const Result r =
+      run_cli("run " + write_scene(dir, text).string() + " --out " + (dir / "out").string());
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("did not converge"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir / "out")) << "a directory holding only the lock was left";
+  fs::remove_all(dir);
+}
+
 TEST(CliRun, ExistingOutputIsNeverOverwrittenUnlessForced) {
   const fs::path dir = fresh_dir("force");
   const fs::path scene = write_scene(dir, kTinyScene);
