@@ -232,6 +232,13 @@ ByContactType fit_kappa_by_transfers(std::span<const FlowCurvePoint> points, dou
     }
     if (current < best_misfit) best_misfit = current, best = kappa;
   }
+  // Weights the descent left at round-off (1e-15) are none: zero them and renormalise.
+  double sum = 0.0;
+  for (std::size_t t : active) {
+    if (best[t] < 1e-12) best[t] = 0.0;
+    sum += best[t];
+  }
+  for (std::size_t t : active) best[t] /= sum;
   return best;
 }
 
