@@ -498,8 +498,8 @@ struct ParsedParticles {
   std::vector<double> size_class_edges;
 };
 
-ParsedParticles parse_particles(const TableReader& top,
-                                const std::filesystem::path& base_directory) {
+ParsedParticles parse_particles(const TableReader& top, const std::filesystem::path& base_directory,
+                                std::span<const double> known_radii) {
   const std::vector<std::string_view> generator_keys = {
       "count", "volume_fraction", "size_ratio", "small_fraction",   "polydispersity",
       "radii", "radii_file",      "seed",       "overlap_tolerance"};
@@ -561,7 +561,8 @@ ParsedParticles parse_particles(const TableReader& top,
   } else if (t.has("radii_file")) {
     std::filesystem::path path = t.get<std::string>("radii_file", non_empty_path());
     if (path.is_relative() && !base_directory.empty()) path = base_directory / path;
-    p.radii = read_radii_file(path);
+    p.radii = known_radii.empty() ? read_radii_file(path)
+                                  : std::vector<double>(known_radii.begin(), known_radii.end());
     p.radii_file = path.string();
   }
   // Given radii fix the count; a count beside them must agree.
@@ -915,7 +916,8 @@ nlohmann::json terms_json(const std::vector<TermParams>& terms) {
 }  // namespace
 
 RunSetup parse_scene(std::string_view text, std::string_view origin,
-                     const std::filesystem::path& base_directory) {
+                     const std::filesystem::path& base_directory,
+                     std::span<const double> known_radii) {
   toml::table root;
   try {
     root = parse_toml(text, origin);
@@ -933,7 +935,7 @@ RunSetup parse_scene(std::string_view text, std::string_view origin,
       "table");
   RunSetup setup;
   setup.base_directory = base_directory;
-  ParsedParticles particles = parse_particles(top, base_directory);
+  ParsedParticles particles = parse_particles(top, base_directory, known_radii);
   setup.scene.particles = std::move(particles.source);
   setup.scene.size_class_edges = std::move(particles.size_class_edges);
   const ParsedControl control = parse_control(top);

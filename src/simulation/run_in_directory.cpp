@@ -60,8 +60,9 @@ RunResult run_in_directory(const RunRequest& request, const RunOptions& run_opti
       throw InputError(name, "\"" + out.string() + "\"", "a run directory (no such directory)");
     lock.emplace(out, name);
     checkpoint = read_checkpoint_file(out / "checkpoint.bin");
-    setup = parse_scene(checkpoint->scene_text, checkpoint->scene_origin,
-                        checkpoint->scene_base_directory);
+    setup =
+        parse_scene(checkpoint->scene_text, checkpoint->scene_origin,
+                    checkpoint->scene_base_directory, checkpoint->configuration.particles.radius);
   } else {
     lock.emplace(out, name);
     if (request.start == RunStart::resume_or_start) {

@@ -124,6 +124,33 @@ TEST(CliCheckpoint, AResumedRunRepeatsTheUninterruptedOneExactly) {
   fs::remove_all(d);
 }
 
+TEST(CliCheckpoint, AResumeTakesItsRadiiFromTheCheckpointNotTheRadiiFile) {
+  const fs::path d = fresh_dir("ck_radii_file");
+  {
+    std::ofstream radii(d / "radii.txt");
+    for (int k = 0; k < 150; ++k) radii << (k % 2 ? "1.0\n" : "0.5\n");
+  }
+  std::string text = kScene;
+  const std::string generator =
+      "count = 150\nvolume_fraction = 0.5\nsize_ratio = 0.5\n"
+      "small_fraction = 0.5\nseed = 3";
+  text.replace(text.find(generator), generator.size(),
+               "volume_fraction = 0.5\nradii_file = \"radii.txt\"\nseed = 3");
+  std::ofstream(d / "scene.toml") << text;
+  ASSERT_EQ(
+      run_cli("run " + (d / "scene.toml").string() + " -q --out " + (d / "a").string()).exit_code,
+      0);
+  fs::copy(d / "a", d / "b");
+  fs::rename(d / "b" / "checkpoint.bin.previous", d / "b" / "checkpoint.bin");
+  // The radii file is gone (or changed) since: the resume has every radius in its checkpoint.
+  fs::remove(d / "radii.txt");
+  const Result r = run_cli("run -q --resume " + (d / "b").string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(rows_without_wall_seconds(d / "b"), rows_without_wall_seconds(d / "a"));
+  EXPECT_EQ(read_file(d / "b" / "final.xyz"), read_file(d / "a" / "final.xyz"));
+  fs::remove_all(d);
+}
+
 TEST(CliCheckpoint, RewriteSummaryRecomputesACompleteRunsSummaryAndRefusesAnUnfinishedRun) {
   const fs::path d = fresh_dir("ck_rewrite");
   const fs::path scene = scene_in(d);

@@ -3,6 +3,7 @@
 // Unknown keys, missing required keys, wrong types and out-of-range values are refused with an
 // InputError that names the key, the value and what is allowed, before any work is done.
 #include <filesystem>
+#include <span>
 #include <string>
 #include <string_view>
 
@@ -35,8 +36,11 @@ struct RunSetup {
 };
 
 // Parses scene text; origin names the source in error messages (a path or "<default scene>").
+// known_radii, when given (a checkpoint's), stand for a radii_file's, which is then not read: a
+// resume must not depend on a file that may have changed or gone since the run began.
 RunSetup parse_scene(std::string_view text, std::string_view origin,
-                     const std::filesystem::path& base_directory = {});
+                     const std::filesystem::path& base_directory = {},
+                     std::span<const double> known_radii = {});
 RunSetup read_scene_file(const std::filesystem::path& path);
 
 // The default scene compiled into the binary (examples/default/scene.toml).
