@@ -165,8 +165,8 @@ WyartCatesFit fit_once(std::span<const FlowCurvePoint> points, double plateau_to
 
 // kappa on the simplex over more than three active types, where a grid is too large: from the
 // centre and from plain WC's weights, weight moves between two types at a time along the best
-// of a line search over their pair's sum (a coordinate descent that stays on the simplex), until
-// a sweep over all pairs gains nothing.
+// of a line search over their pair's sum (a coordinate descent that stays on the simplex), each
+// sweep over the pairs followed by a step along its whole move, until a sweep gains nothing.
 ByContactType fit_kappa_by_transfers(std::span<const FlowCurvePoint> points, double phi_0,
                                      double phi_m, const ByContactType& f_infinity,
                                      const std::vector<std::size_t>& active) {

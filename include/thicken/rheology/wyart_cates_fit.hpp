@@ -5,7 +5,9 @@
 //              neighbour point and flagged when the curve has not flattened there;
 //   WC         phi_0, phi_m from the plateaus (Eq. 1 inverted), phi_J(f) (Eq. 2), eta_WC (Eq. 1);
 //   extended   f_ij^inf = f_ij at the highest stress; kappa_ij >= 0 with sum 1 fitted by least
-//              squares on log eta_r (a grid on the simplex, refined twice; the paper fits by eye);
+//              squares on log eta_r (up to three types a grid on the simplex, refined twice; more
+//              types, of more size classes, by transfers between pairs of types; the paper fits
+//              by eye);
 //              Delta_ij = kappa_ij / f_ij^inf.
 //   predicted  kappa_ij as each type's share of the frictional contacts' contact stress
 //              (sigma_xz, normal and tangential) at the highest stress, and as its share of
