@@ -1,6 +1,8 @@
 // The force balance's kernels on the paper's stored configurations (bench/configs): the block
 // LDL^T factorisation, its triangular solves and R's product. Prints times per call; run alone
-// (docs/performance.md).
+// (docs/performance.md). Argument 500 or 2000: the mixture (xi = 0.2) at that N, sheared at
+// sigma0, with the exact factor; 1: one species (xi = 1, N = 2000) in its thickened steady state
+// at 100 sigma0, with the factor the solver makes there (couplings below 0.03 dropped).
 #include <benchmark/benchmark.h>
 
 #include <string>
@@ -12,18 +14,28 @@
 namespace {
 
 const thicken::ResistanceMatrix& matrix(int n) {
-  static thicken::ResistanceMatrix m500, m2000;
-  thicken::ResistanceMatrix& m = n == 500 ? m500 : m2000;
+  static thicken::ResistanceMatrix m500, m2000, one_species;
+  thicken::ResistanceMatrix& m = n == 500 ? m500 : n == 2000 ? m2000 : one_species;
   if (m.particles() == 0) {
-    const thicken::Configuration c = thicken::read_configuration_file(
-        std::string(THICKEN_BENCH_CONFIGS) + "/paper_n" + std::to_string(n) + "_xi0.2.xyz");
+    const std::string name =
+        n == 1 ? "paper_n2000_xi1_100sigma0.xyz" : "paper_n" + std::to_string(n) + "_xi0.2.xyz";
+    const thicken::Configuration c =
+        thicken::read_configuration_file(std::string(THICKEN_BENCH_CONFIGS) + "/" + name);
     m = thicken::assemble(c, c.strain);
   }
   return m;
 }
 
+// The matrix the factor is made of: R itself, or R without its weak couplings (one species).
+const thicken::ResistanceMatrix& factored(int n) {
+  if (n != 1) return matrix(n);
+  static thicken::ResistanceMatrix sparse;
+  if (sparse.particles() == 0) sparse.sparsified(matrix(n), 0.03);
+  return sparse;
+}
+
 void factorise(benchmark::State& state) {
-  const auto& r = matrix(static_cast<int>(state.range(0)));
+  const auto& r = factored(static_cast<int>(state.range(0)));
   thicken::BlockLdlt f;
   for (auto _ : state) f.compute(r);
   state.counters["L blocks"] = static_cast<double>(f.factor_blocks());
@@ -33,11 +45,12 @@ void factorise(benchmark::State& state) {
 }
 
 // One application of the factor, in double (apply) or single precision (apply_single).
-template <void (thicken::BlockLdlt::*apply)(const Eigen::VectorXd&, Eigen::VectorXd&) const>
+template <void (thicken::BlockLdlt::*apply)(const Eigen::VectorXd&, Eigen::VectorXd&) const,
+          thicken::ReducedCopy copy>
 void solve(benchmark::State& state) {
-  const auto& r = matrix(static_cast<int>(state.range(0)));
-  thicken::BlockLdlt f(/*single_copy=*/true);
-  f.compute(r);
+  const auto& r = factored(static_cast<int>(state.range(0)));
+  thicken::BlockLdlt f;
+  f.compute(r, copy);
   const Eigen::VectorXd x = Eigen::VectorXd::Random(static_cast<Eigen::Index>(r.dimension()));
   Eigen::VectorXd z;
   for (auto _ : state) {
@@ -46,10 +59,13 @@ void solve(benchmark::State& state) {
   }
 }
 void solve_one(benchmark::State& state) {
-  solve<&thicken::BlockLdlt::apply>(state);
+  solve<&thicken::BlockLdlt::apply, thicken::ReducedCopy::none>(state);
 }
 void solve_one_single(benchmark::State& state) {
-  solve<&thicken::BlockLdlt::apply_single>(state);
+  solve<&thicken::BlockLdlt::apply_single, thicken::ReducedCopy::single>(state);
+}
+void solve_one_half(benchmark::State& state) {
+  solve<&thicken::BlockLdlt::apply_single, thicken::ReducedCopy::half>(state);
 }
 
 void multiply(benchmark::State& state) {
@@ -62,10 +78,11 @@ void multiply(benchmark::State& state) {
   }
 }
 
-BENCHMARK(factorise)->Arg(500)->Arg(2000)->Unit(benchmark::kMillisecond);
-BENCHMARK(solve_one)->Arg(500)->Arg(2000)->Unit(benchmark::kMicrosecond);
-BENCHMARK(solve_one_single)->Arg(500)->Arg(2000)->Unit(benchmark::kMicrosecond);
-BENCHMARK(multiply)->Arg(500)->Arg(2000)->Unit(benchmark::kMicrosecond);
+BENCHMARK(factorise)->Arg(500)->Arg(2000)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(solve_one)->Arg(500)->Arg(2000)->Arg(1)->Unit(benchmark::kMicrosecond);
+BENCHMARK(solve_one_single)->Arg(500)->Arg(2000)->Arg(1)->Unit(benchmark::kMicrosecond);
+BENCHMARK(solve_one_half)->Arg(500)->Arg(2000)->Arg(1)->Unit(benchmark::kMicrosecond);
+BENCHMARK(multiply)->Arg(500)->Arg(2000)->Arg(1)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 

@@ -5,7 +5,13 @@
 #include <Eigen/SparseCore>
 
 #include <algorithm>
+#include <cmath>
 #include <numeric>
+
+#if defined(__AVX512F__)
+#include <immintrin.h>
+#define THICKEN_HALF_FACTOR 1
+#endif
 
 #include "thicken/core/error.hpp"
 
@@ -72,7 +78,11 @@ std::size_t BlockLdlt::exact_factor_blocks(const ResistanceMatrix& r) {
   return symbolic.column_.size();
 }
 
-void BlockLdlt::compute(const ResistanceMatrix& r) {
+void BlockLdlt::compute(const ResistanceMatrix& r, ReducedCopy copy) {
+  copy_ = ReducedCopy::none;
+  l_single_.clear();
+  l_half_.clear();
+  l_transposed_half_.clear();
   analyse(r);
   l_.assign(column_.size(), Mat6::Zero());
   d_.resize(n_);
@@ -125,11 +135,58 @@ void BlockLdlt::compute(const ResistanceMatrix& r) {
     d_[i] = d;
     d_inverse_[i] = llt.solve(Mat6::Identity());
   }
-  if (!single_copy_) return;
-  l_single_.resize(l_.size());
-  for (std::size_t p = 0; p < l_.size(); ++p) l_single_[p] = l_[p].cast<float>();
+  if (copy == ReducedCopy::none) return;
   d_inverse_single_.resize(n_);
   for (std::size_t p = 0; p < n_; ++p) d_inverse_single_[p] = d_inverse_[p].cast<float>();
+  if (copy == ReducedCopy::half && keep_half_copy()) {
+    copy_ = ReducedCopy::half;
+    return;
+  }
+  l_single_.resize(l_.size());
+  for (std::size_t p = 0; p < l_.size(); ++p) l_single_[p] = l_[p].cast<float>();
+  copy_ = ReducedCopy::single;
+}
+
+bool BlockLdlt::half_copy_available() {
+#if defined(THICKEN_HALF_FACTOR)
+  return true;
+#else
+  return false;
+#endif
+}
+
+bool BlockLdlt::keep_half_copy() {
+#if defined(THICKEN_HALF_FACTOR)
+  constexpr double kLargestHalf = 65504.0;
+  for (const Mat6& b : l_)
+    if (!(b.cwiseAbs().maxCoeff() <= kLargestHalf)) return false;
+  // Columns of L: count, prefix sum, fill (rows increasing within a column).
+  column_begin_.assign(n_ + 1, 0);
+  for (const std::uint32_t k : column_) ++column_begin_[k + 1];
+  std::partial_sum(column_begin_.begin(), column_begin_.end(), column_begin_.begin());
+  std::vector<std::size_t> fill(column_begin_.begin(), column_begin_.end() - 1);
+  row_of_.resize(column_.size());
+  std::vector<std::size_t> position(column_.size());  // where row entry p goes in column order
+  for (std::size_t i = 0; i < n_; ++i)
+    for (std::size_t p = row_begin_[i]; p < row_begin_[i + 1]; ++p) {
+      position[p] = fill[column_[p]]++;
+      row_of_[position[p]] = static_cast<std::uint32_t>(i);
+    }
+  l_half_.resize(36 * l_.size());
+  l_transposed_half_.resize(36 * l_.size());
+  for (std::size_t p = 0; p < l_.size(); ++p) {
+    const Mat6 t = l_[p].transpose();
+    for (int e = 0; e < 36; ++e) {
+      l_half_[36 * p + e] =
+          _cvtss_sh(static_cast<float>(l_[p].data()[e]), _MM_FROUND_TO_NEAREST_INT);
+      l_transposed_half_[36 * position[p] + e] =
+          _cvtss_sh(static_cast<float>(t.data()[e]), _MM_FROUND_TO_NEAREST_INT);
+    }
+  }
+  return true;
+#else
+  return false;
+#endif
 }
 
 double BlockLdlt::cost_in_iterations(std::size_t matrix_blocks) const {
@@ -137,7 +194,10 @@ double BlockLdlt::cost_in_iterations(std::size_t matrix_blocks) const {
   // per pivot; an iteration's 6x6-by-6 products (R's block rows, L, L^T, D^-1) are a sixth each.
   const double blocks = static_cast<double>(column_.size()), n = static_cast<double>(n_);
   const double compute = static_cast<double>(updates_) + 2.0 * blocks + 3.0 * n;
-  const double iteration = (2.0 * (static_cast<double>(matrix_blocks) + n) + 2.0 * blocks) / 6.0;
+  // A block of the half copy streams half the bytes, and the substitutions are memory-bound.
+  const double l_weight = copy_ == ReducedCopy::half ? 0.5 : 1.0;
+  const double iteration =
+      (2.0 * (static_cast<double>(matrix_blocks) + n) + 2.0 * l_weight * blocks) / 6.0;
   return compute / iteration;
 }
 
@@ -179,12 +239,77 @@ void BlockLdlt::apply(const Eigen::VectorXd& x, Eigen::VectorXd& z) const {
   for (std::size_t k = 0; k < n_; ++k) z.segment<6>(6 * old_of_new_[k]) = work_.segment<6>(6 * k);
 }
 
+#if defined(THICKEN_HALF_FACTOR)
+namespace {
+
+// w_i -= sum over the blocks B_p of row i of B_p w_(index_p), the blocks column-major in
+// binary16, for i = first, first + step, ... (step -1: backwards). Each block is read as 36
+// lanes of three registers and multiplied lane by lane with w_(index_p) spread to match (lane
+// 6c + r takes w_c); the row's 36 sums are folded to 6 once at its end. Memory-bound where the
+// factor outgrows the caches, so half the bytes of float is about twice as fast
+// (bench/resistance_kernels).
+void subtract_half_rows(const std::vector<std::size_t>& begin,
+                        const std::vector<std::uint32_t>& index, const std::uint16_t* blocks,
+                        std::size_t n, bool backwards, float* w) {
+  alignas(64) static const int spread[3][16] = {{0, 0, 0, 0, 0, 0, 1, 1, 1, 1, 1, 1, 2, 2, 2, 2},
+                                                {2, 2, 3, 3, 3, 3, 3, 3, 4, 4, 4, 4, 4, 4, 5, 5},
+                                                {5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5}};
+  const __m512i s0 = _mm512_load_si512(spread[0]), s1 = _mm512_load_si512(spread[1]),
+                s2 = _mm512_load_si512(spread[2]);
+  for (std::size_t step = 0; step < n; ++step) {
+    const std::size_t i = backwards ? n - 1 - step : step;
+    if (begin[i] == begin[i + 1]) continue;
+    __m512 a0 = _mm512_setzero_ps(), a1 = _mm512_setzero_ps(), a2 = _mm512_setzero_ps();
+    for (std::size_t p = begin[i]; p < begin[i + 1]; ++p) {
+      const __m512 x = _mm512_maskz_loadu_ps(0x3f, w + 6 * static_cast<std::size_t>(index[p]));
+      const std::uint16_t* b = blocks + 36 * p;
+      a0 = _mm512_fmadd_ps(_mm512_cvtph_ps(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(b))),
+                           _mm512_permutexvar_ps(s0, x), a0);
+      a1 = _mm512_fmadd_ps(
+          _mm512_cvtph_ps(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(b + 16))),
+          _mm512_permutexvar_ps(s1, x), a1);
+      a2 = _mm512_fmadd_ps(_mm512_cvtph_ps(_mm256_maskz_loadu_epi16(0xf, b + 32)),
+                           _mm512_permutexvar_ps(s2, x), a2);
+    }
+    alignas(64) float sum[48];
+    _mm512_store_ps(sum, a0);
+    _mm512_store_ps(sum + 16, a1);
+    _mm512_store_ps(sum + 32, a2);
+    for (std::size_t r = 0; r < 6; ++r) {
+      float v = 0.0f;
+      for (std::size_t c = 0; c < 6; ++c) v += sum[6 * c + r];
+      w[6 * i + r] -= v;
+    }
+  }
+}
+
+}  // namespace
+#endif
+
+void BlockLdlt::apply_half(Eigen::VectorXf& w) const {
+#if defined(THICKEN_HALF_FACTOR)
+  // L y = w by rows of L; y <- D^-1 y; L^T z = y by rows of L^T (columns of L), from the last.
+  subtract_half_rows(row_begin_, column_, l_half_.data(), n_, false, w.data());
+  for (std::size_t i = 0; i < n_; ++i) {
+    const Eigen::Matrix<float, 6, 1> y = w.segment<6>(6 * i);
+    w.segment<6>(6 * i).noalias() = d_inverse_single_[i] * y;
+  }
+  subtract_half_rows(column_begin_, row_of_, l_transposed_half_.data(), n_, true, w.data());
+#else
+  (void)w;
+#endif
+}
+
 void BlockLdlt::apply_single(const Eigen::VectorXd& x, Eigen::VectorXd& z) const {
-  if (!single_copy_) throw Error("block LDL^T: apply_single on a factor made without single_copy");
+  if (copy_ == ReducedCopy::none)
+    throw Error("block LDL^T: apply_single on a factor made without a reduced copy");
   work_single_.resize(x.size());
   for (std::size_t k = 0; k < n_; ++k)
     work_single_.segment<6>(6 * k) = x.segment<6>(6 * old_of_new_[k]).cast<float>();
-  substitute(row_begin_, column_, l_single_, d_inverse_single_, work_single_);
+  if (copy_ == ReducedCopy::half)
+    apply_half(work_single_);
+  else
+    substitute(row_begin_, column_, l_single_, d_inverse_single_, work_single_);
   z.resize(x.size());
   for (std::size_t k = 0; k < n_; ++k)
     z.segment<6>(6 * old_of_new_[k]) = work_single_.segment<6>(6 * k).cast<double>();

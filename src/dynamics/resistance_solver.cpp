@@ -90,7 +90,7 @@ class ConjugateGradient final : public ResistanceSolver {
   // iteration cap alone at N = 2000 and as fast as 1 or 4 at N = 500 (docs/performance.md).
   static constexpr double kStaleFactorisations = 2.0;
   explicit ConjugateGradient(const ForceBalanceSettings& s)
-      : settings_(s), single_(s.cg_tolerance >= kSingleFactorTolerance), factor_(single_) {}
+      : settings_(s), single_(s.cg_tolerance >= kSingleFactorTolerance) {}
   std::string_view name() const override { return "cg"; }
 
   void factorize(const ResistanceMatrix& r) override {
@@ -111,11 +111,18 @@ class ConjugateGradient final : public ResistanceSolver {
                           static_cast<double>(BlockLdlt::exact_factor_blocks(r)) >
                               kSparseFactorFill * static_cast<double>(r.off_diagonal().size());
       }
+      // A factor without its weak couplings approximates R to a few per cent, far coarser than
+      // binary16's rounding (5e-4), and is the large one: its half copy applies 2.1x faster than
+      // float on one species (bench/resistance_kernels). An exact factor keeps the float copy,
+      // so that a fresh one still solves in one iteration (docs/performance.md).
+      const ReducedCopy copy = !single_          ? ReducedCopy::none
+                               : drop_couplings_ ? ReducedCopy::half
+                                                 : ReducedCopy::single;
       if (drop_couplings_) {
         sparse_.sparsified(r, settings_.factor_drop_coupling);
-        factor_.compute(sparse_);
+        factor_.compute(sparse_, copy);
       } else {
-        factor_.compute(r);
+        factor_.compute(r, copy);
       }
       ++stats_.factorizations;
       stats_.factor_non_zeros = 36 * (2 * factor_.factor_blocks() + n);
@@ -152,7 +159,7 @@ class ConjugateGradient final : public ResistanceSolver {
   // The factor goes too: a resumed run refactorises at its first solve, and so must the original.
   void forget_history() override {
     last_.clear();
-    factor_ = BlockLdlt(single_);
+    factor_ = BlockLdlt();
     drop_decided_ = false;
   }
 

@@ -14,20 +14,29 @@
 
 namespace thicken {
 
+// The reduced-precision copy of the factor that compute keeps for apply_single: none; L and D^-1
+// rounded to float; or L rounded to IEEE binary16 (D^-1 in float), which halves the memory the
+// substitutions stream where the factor outgrows the caches. Half needs AVX-512 (its registers
+// convert binary16 to float); elsewhere, and where an entry of L is beyond binary16's range,
+// compute keeps the float copy instead (reduced_copy() says which).
+enum class ReducedCopy : std::uint8_t { none, single, half };
+
 class BlockLdlt {
  public:
-  // single_copy: compute also keeps the factor rounded to float, for apply_single.
-  explicit BlockLdlt(bool single_copy = false) : single_copy_(single_copy) {}
-  // Orders, analyses and factorises r. Throws Error if a pivot block is not positive definite
-  // (R is symmetric positive definite, so only a broken matrix gets there).
-  void compute(const ResistanceMatrix& r);
+  // Orders, analyses and factorises r, and keeps the reduced copy asked for. Throws Error if a
+  // pivot block is not positive definite (R is symmetric positive definite, so only a broken
+  // matrix gets there).
+  void compute(const ResistanceMatrix& r, ReducedCopy copy = ReducedCopy::none);
   // z = (L D L^T)^-1 x in the original particle order. z must not alias x.
   void apply(const Eigen::VectorXd& x, Eigen::VectorXd& z) const;
-  // The same with the factor rounded to single precision and the substitutions done in single:
-  // about 1e-7 relative error, half the memory traffic of apply and twice its SIMD width. For a
-  // preconditioner, whose own error (the factor's age) is orders of magnitude larger. Needs a
-  // factor made with single_copy.
+  // The same over the reduced copy, the substitutions in float: about 1e-7 relative error from
+  // the float copy, 1e-3 from the half copy, against apply's. For a preconditioner, whose own
+  // error (the factor's age, its dropped couplings) is larger. Needs a factor made with a
+  // reduced copy.
   void apply_single(const Eigen::VectorXd& x, Eigen::VectorXd& z) const;
+  ReducedCopy reduced_copy() const { return copy_; }
+  // Whether this build can keep the half copy.
+  static bool half_copy_available();
   std::size_t particles() const { return n_; }
   std::size_t factor_blocks() const { return column_.size(); }  // off-diagonal blocks of L
   // The off-diagonal blocks of L an exact factor of r would have: its ordering and symbolic
@@ -42,8 +51,10 @@ class BlockLdlt {
 
  private:
   void analyse(const ResistanceMatrix& r);
+  bool keep_half_copy();  // false (and nothing kept) where an entry is beyond binary16's range
+  void apply_half(Eigen::VectorXf& w) const;
 
-  bool single_copy_ = false;
+  ReducedCopy copy_ = ReducedCopy::none;
   std::size_t n_ = 0;
   std::size_t updates_ = 0;
   std::vector<std::uint32_t> old_of_new_, new_of_old_;
@@ -52,7 +63,14 @@ class BlockLdlt {
   std::vector<Mat6> l_;                 // L's blocks (R's blocks while factorising)
   std::vector<Mat6> d_, d_inverse_;     // pivot blocks and their inverses
   using Mat6f = Eigen::Matrix<float, 6, 6>;
-  std::vector<Mat6f> l_single_, d_inverse_single_;  // the same, rounded for apply_single
+  std::vector<Mat6f> l_single_, d_inverse_single_;  // the float copy (d_inverse_single_ also
+                                                    // serves the half copy)
+  // The half copy: L's blocks in binary16 by rows (each column-major, as l_), and their
+  // transposes by columns of L, so that both substitutions read blocks in the order they are
+  // stored. Column k of L: entries column_begin_[k] .. column_begin_[k+1], of rows row_of_[q].
+  std::vector<std::uint16_t> l_half_, l_transposed_half_;
+  std::vector<std::size_t> column_begin_;
+  std::vector<std::uint32_t> row_of_;
   mutable Eigen::VectorXd work_;
   mutable Eigen::VectorXf work_single_;
 };

@@ -1,8 +1,8 @@
 // The block LDL^T of R_FU (dynamics/block_ldlt): an exact solve on dense random configurations
-// (and one to single precision by apply_single), a clear refusal of a matrix that is not
-// positive definite, and, as CG's lagged preconditioner, exact in no iterations when fresh, a few
-// when the configuration has drifted, and refactorised once a solve needs more than
-// cg_refresh_iterations or its staleness has cost two factorisations.
+// (and one to single precision by apply_single, from the float or the binary16 copy), a clear
+// refusal of a matrix that is not positive definite, and, as CG's lagged preconditioner, exact in
+// no iterations when fresh, a few when the configuration has drifted, and refactorised once a
+// solve needs more than cg_refresh_iterations or its staleness has cost two factorisations.
 #include "thicken/dynamics/block_ldlt.hpp"
 
 #include <gtest/gtest.h>
@@ -22,8 +22,8 @@ TEST(BlockLdlt, SolvesExactlyOnDenseConfigurationsAndToSinglePrecisionInSingle) 
     const Configuration c = dense_configuration(150, 0.5, seed);
     const ResistanceMatrix m = assemble(c, 0.31 * static_cast<double>(seed));
     const Eigen::MatrixXd d = dense(m);
-    BlockLdlt f(/*single_copy=*/true);
-    f.compute(m);
+    BlockLdlt f;
+    f.compute(m, ReducedCopy::single);
     // Fill-in: L has more blocks than R's lower triangle, or the factorisation was incomplete.
     EXPECT_GT(f.factor_blocks(), m.off_diagonal().size());
     const Eigen::VectorXd b = Eigen::VectorXd::Random(d.rows());
@@ -38,12 +38,56 @@ TEST(BlockLdlt, SolvesExactlyOnDenseConfigurationsAndToSinglePrecisionInSingle) 
     EXPECT_GT(rounding, 1e-10) << "seed " << seed << ": not rounded to single";
     EXPECT_LT((d * x_single - b).norm(), 1e-5 * b.norm()) << "seed " << seed;
   }
-  // Without single_copy there is no float factor to apply.
+  // Without a reduced copy there is no float factor to apply.
   const ResistanceMatrix m = assemble(dense_configuration(150, 0.5, 1), 0.31);
   BlockLdlt plain;
   plain.compute(m);
   Eigen::VectorXd z;
   EXPECT_THROW(plain.apply_single(Eigen::VectorXd::Ones(6 * 150), z), Error);
+}
+
+// The half copy rounds L to binary16 (D^-1 stays in float): its solves agree with the exact ones
+// to binary16's rounding times the substitutions' growth, and are not as good as float's. Where
+// the build cannot keep it, compute keeps the float copy.
+TEST(BlockLdlt, HalfCopySolvesToBinary16PrecisionWhereAvailableAndFallsBackToFloat) {
+  for (std::uint64_t seed : {1u, 2u, 3u}) {
+    const ResistanceMatrix m = assemble(dense_configuration(150, 0.5, seed), 0.2);
+    BlockLdlt f;
+    f.compute(m, ReducedCopy::half);
+    const Eigen::VectorXd b = Eigen::VectorXd::Random(6 * 150);
+    Eigen::VectorXd x, x_half;
+    f.apply(b, x);
+    f.apply_single(b, x_half);
+    const double rounding = (x_half - x).norm() / x.norm();
+    if (BlockLdlt::half_copy_available()) {
+      EXPECT_EQ(f.reduced_copy(), ReducedCopy::half);
+      EXPECT_LT(rounding, 1e-2) << "seed " << seed;
+      EXPECT_GT(rounding, 1e-5) << "seed " << seed << ": not rounded to binary16";
+    } else {
+      EXPECT_EQ(f.reduced_copy(), ReducedCopy::single);
+      EXPECT_LT(rounding, 1e-5) << "seed " << seed;
+    }
+  }
+}
+
+// A pivot of 1e-6 beside couplings of 1 makes entries of L of 1e6, beyond binary16's 65504:
+// compute keeps the float copy, which solves to float's precision.
+TEST(BlockLdlt, KeepsTheFloatCopyWhereLIsBeyondBinary16sRange) {
+  ResistanceMatrix m;
+  const std::vector<double> drag{1e-6, 1e7, 1e-6};
+  m.reset(drag, drag);
+  const PairResistance coupling{Mat6::Zero(), Mat6::Identity(), Mat6::Zero()};
+  m.add_pair(0, 1, coupling);  // leaves 0 and 2 go first in any minimum-degree order
+  m.add_pair(1, 2, coupling);
+  BlockLdlt f;
+  f.compute(m, ReducedCopy::half);
+  EXPECT_EQ(f.reduced_copy(), ReducedCopy::single);
+  const Eigen::VectorXd b = Eigen::VectorXd::Random(18);
+  Eigen::VectorXd x, x_single;
+  f.apply(b, x);
+  f.apply_single(b, x_single);
+  EXPECT_LT((x_single - x).norm(), 1e-5 * x.norm());
+  EXPECT_LT((dense(m) * x - b).norm(), 1e-9 * b.norm());
 }
 
 TEST(BlockLdlt, RefusesAMatrixThatIsNotPositiveDefinite) {
