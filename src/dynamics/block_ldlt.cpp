@@ -84,8 +84,9 @@ namespace {
 // columns (q) have in common: the merge of two increasing lists, and the factorisation's
 // innermost loop (9.2 M updates for one species at N = 2000).
 Mat6 updated_block(const Mat6& r, const std::uint32_t* columns_i, std::size_t count_i,
-                   const Mat6* w, const std::uint32_t* columns_k, std::size_t count_k,
-                   const Mat6* l_k, std::size_t& updates) {
+                   const Mat6* w, const char* dropped_i, const std::uint32_t* columns_k,
+                   std::size_t count_k, const Mat6* l_k, const char* dropped_k,
+                   std::size_t& updates) {
 #if defined(THICKEN_AVX512)
   // Column c of the block, 6 lanes of a register, takes a column of w_t times the broadcast
   // entry (c, m) of L_q for each m: 36 fused multiply-adds on two sets of six accumulators, so
@@ -102,6 +103,9 @@ Mat6 updated_block(const Mat6& r, const std::uint32_t* columns_i, std::size_t co
     if (columns_i[t] < columns_k[q]) {
       ++t;
     } else if (columns_k[q] < columns_i[t]) {
+      ++q;
+    } else if (dropped_i[t] || dropped_k[q]) {  // a zero block
+      ++t;
       ++q;
     } else {
       const double* a = w[t].data();
@@ -133,6 +137,9 @@ Mat6 updated_block(const Mat6& r, const std::uint32_t* columns_i, std::size_t co
       ++t;
     } else if (columns_k[q] < columns_i[t]) {
       ++q;
+    } else if (dropped_i[t] || dropped_k[q]) {
+      ++t;
+      ++q;
     } else {
       s.noalias() -= w[t] * l_k[q].transpose();
       ++updates;
@@ -146,13 +153,10 @@ Mat6 updated_block(const Mat6& r, const std::uint32_t* columns_i, std::size_t co
 
 }  // namespace
 
-void BlockLdlt::compute(const ResistanceMatrix& r, ReducedCopy copy) {
-  copy_ = ReducedCopy::none;
-  l_single_.clear();
-  l_half_.clear();
-  l_transposed_half_.clear();
+bool BlockLdlt::factorise(const ResistanceMatrix& r, double fill_drop) {
   analyse(r);
   l_.assign(column_.size(), Mat6::Zero());
+  dropped_.assign(column_.size(), 0);
   d_.resize(n_);
   d_inverse_.resize(n_);
   for (std::size_t p = 0; p < n_; ++p) d_[new_of_old_[p]] = r.diagonal()[p];
@@ -172,26 +176,63 @@ void BlockLdlt::compute(const ResistanceMatrix& r, ReducedCopy copy) {
     longest = std::max(longest, row_begin_[i + 1] - row_begin_[i]);
   std::vector<Mat6> w(longest);
   updates_ = 0;
+  dropped_blocks_ = 0;
   for (std::size_t i = 0; i < n_; ++i) {
     const std::size_t begin = row_begin_[i], end = row_begin_[i + 1];
+    const double r_ii = d_[i].cwiseAbs().maxCoeff();
     Mat6 d = d_[i];
     for (std::size_t p = begin; p < end; ++p) {
       const std::uint32_t k = column_[p];
       const std::size_t k_begin = row_begin_[k];
-      const Mat6 s = updated_block(l_[p], column_.data() + begin, p - begin, w.data(),
-                                   column_.data() + k_begin, row_begin_[k + 1] - k_begin,
-                                   l_.data() + k_begin, updates_);
-      w[p - begin] = s;  // = L_ik D_k
+      const Mat6 s =
+          updated_block(l_[p], column_.data() + begin, p - begin, w.data(), dropped_.data() + begin,
+                        column_.data() + k_begin, row_begin_[k + 1] - k_begin, l_.data() + k_begin,
+                        dropped_.data() + k_begin, updates_);
+      // s = L_ik D_k couples i and k as R's blocks do: weak, it is dropped (a zero block).
+      if (fill_drop > 0.0 &&
+          s.cwiseAbs().maxCoeff() < fill_drop * std::sqrt(d_[k].cwiseAbs().maxCoeff() * r_ii)) {
+        dropped_[p] = 1;
+        ++dropped_blocks_;
+        continue;
+      }
+      w[p - begin] = s;
       l_[p].noalias() = s * d_inverse_[k];
       d.noalias() -= l_[p] * s.transpose();  // L_ik D_k L_ik^T = L_ik s^T, since s = L_ik D_k
     }
     const Eigen::LLT<Mat6> llt(d);
-    if (llt.info() != Eigen::Success || !(llt.matrixLLT().diagonal().minCoeff() > 0.0))
+    if (llt.info() != Eigen::Success || !(llt.matrixLLT().diagonal().minCoeff() > 0.0)) {
+      if (fill_drop > 0.0) return false;
       throw Error("block LDL^T: the resistance matrix is not positive definite at particle " +
                   std::to_string(old_of_new_[i]));
+    }
     d_[i] = d;
     d_inverse_[i] = llt.solve(Mat6::Identity());
   }
+  if (dropped_blocks_ > 0) {  // the zero blocks go, so that no substitution reads them
+    std::size_t kept = 0;
+    for (std::size_t i = 0; i < n_; ++i) {
+      const std::size_t begin = row_begin_[i];
+      row_begin_[i] = kept;
+      for (std::size_t p = begin; p < row_begin_[i + 1]; ++p) {
+        if (dropped_[p]) continue;
+        column_[kept] = column_[p];
+        l_[kept++] = l_[p];
+      }
+    }
+    row_begin_[n_] = kept;
+    column_.resize(kept);
+    l_.resize(kept);
+  }
+  return true;
+}
+
+void BlockLdlt::compute(const ResistanceMatrix& r, ReducedCopy copy, double fill_drop) {
+  copy_ = ReducedCopy::none;
+  l_single_.clear();
+  l_half_.clear();
+  l_transposed_half_.clear();
+  // An incomplete factor can meet a pivot that is not positive definite: then it is made exactly.
+  if (!factorise(r, fill_drop)) factorise(r, 0.0);
   if (copy == ReducedCopy::none) return;
   d_inverse_single_.resize(n_);
   for (std::size_t p = 0; p < n_; ++p) d_inverse_single_[p] = d_inverse_[p].cast<float>();

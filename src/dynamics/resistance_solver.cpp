@@ -89,6 +89,10 @@ class ConjugateGradient final : public ResistanceSolver {
   // Staleness paid before a refactorisation, in factorisations: 2 was 1.16x faster than the
   // iteration cap alone at N = 2000 and as fast as 1 or 4 at N = 500 (docs/performance.md).
   static constexpr double kStaleFactorisations = 2.0;
+  // Where R's weak couplings are dropped, so is the factor's weak fill (BlockLdlt::compute's
+  // fill_drop): on one species at N = 2000 this keeps a tenth of L's blocks for the same CG
+  // iterations and steps, 1.8-1.9x faster runs; 0.003 and 0.02 were slower (docs/performance.md).
+  static constexpr double kFillDrop = 0.01;
   explicit ConjugateGradient(const ForceBalanceSettings& s)
       : settings_(s), single_(s.cg_tolerance >= kSingleFactorTolerance) {}
   std::string_view name() const override { return "cg"; }
@@ -120,7 +124,7 @@ class ConjugateGradient final : public ResistanceSolver {
                                                  : ReducedCopy::single;
       if (drop_couplings_) {
         sparse_.sparsified(r, settings_.factor_drop_coupling);
-        factor_.compute(sparse_, copy);
+        factor_.compute(sparse_, copy, kFillDrop);
       } else {
         factor_.compute(r, copy);
       }
@@ -128,6 +132,7 @@ class ConjugateGradient final : public ResistanceSolver {
       stats_.factor_non_zeros = 36 * (2 * factor_.factor_blocks() + n);
       last_main_iterations_ = 0;
       stale_iterations_ = 0.0;
+      fresh_iterations_ = {-1, -1};
       factorisation_in_iterations_ = factor_.cost_in_iterations(r.off_diagonal().size());
     }
     // Block rows: count, prefix sum, fill.
@@ -234,9 +239,14 @@ class ConjugateGradient final : public ResistanceSolver {
       }
     }
     stats_.cg_iterations += it;
-    if (tolerance == settings_.cg_tolerance) last_main_iterations_ = it;
-    // An exact factor of this R would take one iteration (from a warm start that is not exact).
-    if (it > 1) stale_iterations_ += it - 1;
+    const bool main = tolerance == settings_.cg_tolerance;
+    if (main) last_main_iterations_ = it;
+    // Staleness is what a solve takes beyond what its kind took with the fresh factor: one
+    // iteration for an exact factor (from a warm start that is not exact), a few for one
+    // without weak couplings.
+    int& fresh = fresh_iterations_[main ? 0 : 1];
+    if (fresh < 0) fresh = std::max(1, it);
+    if (it > fresh) stale_iterations_ += it - fresh;
     ++stats_.solves;
     stats_.solve_seconds += seconds_since(t0);
   }
@@ -261,7 +271,8 @@ class ConjugateGradient final : public ResistanceSolver {
   int last_main_iterations_ = 0;
   ResistanceMatrix sparse_;  // R without its weak couplings, factorised instead of R
   bool drop_decided_ = false, drop_couplings_ = false;
-  double stale_iterations_ = 0.0;             // iterations beyond one per solve since the factor
+  std::array<int, 2> fresh_iterations_{-1, -1};  // of a main and another solve, fresh factor
+  double stale_iterations_ = 0.0;  // iterations beyond the fresh factor's since it was made
   double factorisation_in_iterations_ = 0.0;  // what a factorisation costs, in CG iterations
   std::vector<std::size_t> row_begin_, fill_;
   std::vector<std::uint32_t> column_;

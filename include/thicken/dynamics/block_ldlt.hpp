@@ -23,10 +23,14 @@ enum class ReducedCopy : std::uint8_t { none, single, half };
 
 class BlockLdlt {
  public:
-  // Orders, analyses and factorises r, and keeps the reduced copy asked for. Throws Error if a
-  // pivot block is not positive definite (R is symmetric positive definite, so only a broken
-  // matrix gets there).
-  void compute(const ResistanceMatrix& r, ReducedCopy copy = ReducedCopy::none);
+  // Orders, analyses and factorises r, and keeps the reduced copy asked for. fill_drop > 0
+  // makes an incomplete factor: a block of L whose coupling max|L_ik D_k| /
+  // sqrt(max|D_k| max|R_ii|) is below it is dropped as it is made, and where that leaves a pivot
+  // that is not positive definite the factor is made exactly instead (dropped_blocks() is then
+  // 0). Throws Error if a pivot block of the exact factor is not positive definite (R is
+  // symmetric positive definite, so only a broken matrix gets there).
+  void compute(const ResistanceMatrix& r, ReducedCopy copy = ReducedCopy::none,
+               double fill_drop = 0.0);
   // z = (L D L^T)^-1 x in the original particle order. z must not alias x.
   void apply(const Eigen::VectorXd& x, Eigen::VectorXd& z) const;
   // The same over the reduced copy, the substitutions in float: about 1e-7 relative error from
@@ -38,7 +42,8 @@ class BlockLdlt {
   // Whether this build can keep the half copy.
   static bool half_copy_available();
   std::size_t particles() const { return n_; }
-  std::size_t factor_blocks() const { return column_.size(); }  // off-diagonal blocks of L
+  std::size_t factor_blocks() const { return column_.size(); }    // off-diagonal blocks of L
+  std::size_t dropped_blocks() const { return dropped_blocks_; }  // by the last compute
   // The off-diagonal blocks of L an exact factor of r would have: its ordering and symbolic
   // analysis only, no arithmetic.
   static std::size_t exact_factor_blocks(const ResistanceMatrix& r);
@@ -51,12 +56,15 @@ class BlockLdlt {
 
  private:
   void analyse(const ResistanceMatrix& r);
+  bool factorise(const ResistanceMatrix& r, double fill_drop);  // false: an incomplete one broke
   bool keep_half_copy();  // false (and nothing kept) where an entry is beyond binary16's range
   void apply_half(Eigen::VectorXf& w) const;
 
   ReducedCopy copy_ = ReducedCopy::none;
   std::size_t n_ = 0;
   std::size_t updates_ = 0;
+  std::size_t dropped_blocks_ = 0;
+  std::vector<char> dropped_;  // by block of the symbolic pattern, while factorising
   std::vector<std::uint32_t> old_of_new_, new_of_old_;
   std::vector<std::size_t> row_begin_;  // row i of L: entries row_begin_[i] .. row_begin_[i+1]
   std::vector<std::uint32_t> column_;   // increasing within a row, all < i

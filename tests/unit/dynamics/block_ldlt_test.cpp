@@ -90,6 +90,56 @@ TEST(BlockLdlt, KeepsTheFloatCopyWhereLIsBeyondBinary16sRange) {
   EXPECT_LT((dense(m) * x - b).norm(), 1e-9 * b.norm());
 }
 
+// With fill_drop the factor keeps only the fill that couples its particles by more than that:
+// an approximate inverse (a residual of a few tenths) on which conjugate gradient converges in a
+// few iterations. Where dropping leaves a pivot that is not positive definite (this
+// configuration at 0.1), the exact factor is made instead.
+TEST(BlockLdlt, AnIncompleteFactorDropsWeakFillAndFallsBackToTheExactOneWhereItBreaksDown) {
+  for (std::uint64_t seed : {1u, 2u, 3u}) {
+    const ResistanceMatrix m = assemble(dense_configuration(150, 0.5, seed), 0.2);
+    const Eigen::MatrixXd d = dense(m);
+    BlockLdlt f;
+    f.compute(m, ReducedCopy::none, 0.01);
+    EXPECT_GT(f.dropped_blocks(), BlockLdlt::exact_factor_blocks(m) / 3) << "seed " << seed;
+    EXPECT_EQ(f.factor_blocks() + f.dropped_blocks(), BlockLdlt::exact_factor_blocks(m));
+    const Eigen::VectorXd b = Eigen::VectorXd::Random(d.rows());
+    Eigen::VectorXd x, z;
+    f.apply(b, x);
+    const double residual = (d * x - b).norm() / b.norm();
+    EXPECT_GT(residual, 1e-3) << "seed " << seed << ": not incomplete";
+    EXPECT_LT(residual, 0.5) << "seed " << seed;
+    // Preconditioned conjugate gradient to 1e-10.
+    x.setZero();
+    Eigen::VectorXd r = b, p;
+    f.apply(r, z);
+    p = z;
+    double rz = r.dot(z);
+    int it = 0;
+    while (r.norm() > 1e-10 * b.norm() && it < 100) {
+      const Eigen::VectorXd q = d * p;
+      const double alpha = rz / p.dot(q);
+      x += alpha * p;
+      r -= alpha * q;
+      f.apply(r, z);
+      const double rz_new = r.dot(z);
+      p = z + (rz_new / rz) * p;
+      rz = rz_new;
+      ++it;
+    }
+    EXPECT_LT(it, 25) << "seed " << seed;
+    EXPECT_LT((d * x - b).norm(), 1e-9 * b.norm()) << "seed " << seed;
+  }
+  const ResistanceMatrix m = assemble(dense_configuration(150, 0.5, 1), 0.2);
+  BlockLdlt f;
+  f.compute(m, ReducedCopy::none, 0.1);
+  EXPECT_EQ(f.dropped_blocks(), 0u);
+  EXPECT_EQ(f.factor_blocks(), BlockLdlt::exact_factor_blocks(m));
+  const Eigen::VectorXd b = Eigen::VectorXd::Random(6 * 150);
+  Eigen::VectorXd x;
+  f.apply(b, x);
+  EXPECT_LT((dense(m) * x - b).norm(), 1e-12 * b.norm());
+}
+
 TEST(BlockLdlt, RefusesAMatrixThatIsNotPositiveDefinite) {
   ResistanceMatrix broken;
   std::vector<double> t(40, 1.0), r(40, 1.0);
@@ -191,6 +241,29 @@ TEST(BlockLdlt, AsLaggedPreconditionerItIsRefreshedOnceItsStalenessHasCostTwoFac
   const long before = solver->statistics().cg_iterations;
   solver->solve(Eigen::VectorXd::Random(6 * 150), x);
   EXPECT_LE(solver->statistics().cg_iterations - before, 1);  // fresh again
+}
+
+// A factor without R's weak couplings takes many iterations even when fresh (about 26 here):
+// those are its own, not staleness, so solves that take about as many seldom pay for a refresh
+// (2 factorisations in 200 solves). Counted beyond one iteration a solve, as for an exact
+// factor, they would refresh it at every solve.
+TEST(BlockLdlt, AnApproximateLaggedFactorIsNotRefreshedForTheIterationsItTakesWhenFresh) {
+  const ResistanceMatrix m = assemble(dense_configuration(150, 0.5, 5), 0.2);
+  ASSERT_GT(static_cast<double>(BlockLdlt::exact_factor_blocks(m)),
+            2.5 * static_cast<double>(m.off_diagonal().size()));  // dropping is on
+  ForceBalanceSettings s;
+  s.cg_refresh_iterations = 1000;  // the iteration cap out of the way
+  auto solver = make_resistance_solver(s);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  Eigen::VectorXd b(6 * 150), x;
+  for (int k = 0; k < 200; ++k) {
+    for (auto& v : b) v = u(rng);
+    solver->factorize(m);
+    solver->solve(b, x);
+  }
+  EXPECT_GT(solver->statistics().cg_iterations, 10 * 200);
+  EXPECT_LE(solver->statistics().factorizations, 10);
 }
 
 }  // namespace
