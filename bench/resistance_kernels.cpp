@@ -2,13 +2,15 @@
 // LDL^T factorisation, its triangular solves and R's product. Prints times per call; run alone
 // (docs/performance.md). Argument 500 or 2000: the mixture (xi = 0.2) at that N, sheared at
 // sigma0, with the exact factor; 1: one species (xi = 1, N = 2000) in its thickened steady state
-// at 100 sigma0, with the factor the solver makes there (couplings below 0.03 dropped).
+// at 100 sigma0, with the factor the solver makes there (couplings below 0.03 dropped, and fill
+// below kFactorFillDrop).
 #include <benchmark/benchmark.h>
 
 #include <string>
 
 #include "support/resistance_fixture.hpp"
 #include "thicken/dynamics/block_ldlt.hpp"
+#include "thicken/dynamics/resistance_solver.hpp"
 #include "thicken/io/configuration_file.hpp"
 
 namespace {
@@ -34,10 +36,14 @@ const thicken::ResistanceMatrix& factored(int n) {
   return sparse;
 }
 
+double fill_drop(std::int64_t n) {
+  return n == 1 ? thicken::kFactorFillDrop : 0.0;
+}
+
 void factorise(benchmark::State& state) {
   const auto& r = factored(static_cast<int>(state.range(0)));
   thicken::BlockLdlt f;
-  for (auto _ : state) f.compute(r);
+  for (auto _ : state) f.compute(r, thicken::ReducedCopy::none, fill_drop(state.range(0)));
   state.counters["L blocks"] = static_cast<double>(f.factor_blocks());
   state.counters["updates"] = static_cast<double>(f.updates());
   state.counters["R blocks"] = static_cast<double>(r.off_diagonal().size());
@@ -50,7 +56,7 @@ template <void (thicken::BlockLdlt::*apply)(const Eigen::VectorXd&, Eigen::Vecto
 void solve(benchmark::State& state) {
   const auto& r = factored(static_cast<int>(state.range(0)));
   thicken::BlockLdlt f;
-  f.compute(r, copy);
+  f.compute(r, copy, fill_drop(state.range(0)));
   const Eigen::VectorXd x = Eigen::VectorXd::Random(static_cast<Eigen::Index>(r.dimension()));
   Eigen::VectorXd z;
   for (auto _ : state) {

@@ -89,10 +89,6 @@ class ConjugateGradient final : public ResistanceSolver {
   // Staleness paid before a refactorisation, in factorisations: 2 was 1.16x faster than the
   // iteration cap alone at N = 2000 and as fast as 1 or 4 at N = 500 (docs/performance.md).
   static constexpr double kStaleFactorisations = 2.0;
-  // Where R's weak couplings are dropped, so is the factor's weak fill (BlockLdlt::compute's
-  // fill_drop): on one species at N = 2000 this keeps a tenth of L's blocks for the same CG
-  // iterations and steps, 1.8-1.9x faster runs; 0.003 and 0.02 were slower (docs/performance.md).
-  static constexpr double kFillDrop = 0.01;
   explicit ConjugateGradient(const ForceBalanceSettings& s)
       : settings_(s), single_(s.cg_tolerance >= kSingleFactorTolerance) {}
   std::string_view name() const override { return "cg"; }
@@ -116,7 +112,7 @@ class ConjugateGradient final : public ResistanceSolver {
                               kSparseFactorFill * static_cast<double>(r.off_diagonal().size());
       }
       // A factor without its weak couplings approximates R to a few per cent, far coarser than
-      // binary16's rounding (5e-4), and is the large one: its half copy applies 2.1x faster than
+      // binary16's rounding (5e-4), and is the large one: its half copy applies 1.6x faster than
       // float on one species (bench/resistance_kernels). An exact factor keeps the float copy,
       // so that a fresh one still solves in one iteration (docs/performance.md).
       const ReducedCopy copy = !single_          ? ReducedCopy::none
@@ -124,7 +120,7 @@ class ConjugateGradient final : public ResistanceSolver {
                                                  : ReducedCopy::single;
       if (drop_couplings_) {
         sparse_.sparsified(r, settings_.factor_drop_coupling);
-        factor_.compute(sparse_, copy, kFillDrop);
+        factor_.compute(sparse_, copy, kFactorFillDrop);
       } else {
         factor_.compute(r, copy);
       }

@@ -30,11 +30,11 @@ enum class ProbeSolve { cg, lagged_factor };
 
 // The arithmetic of the lagged factor's applications (as CG's preconditioner and as the probes'
 // lagged_factor solve); the factorisation itself is always in double. Where cg_tolerance is at
-// least kSingleFactorTolerance the factor is applied rounded to float: about 1e-7 relative error,
-// far below its staleness at the scenes' CG tolerances, and half the memory traffic: 1.4x faster
-// solves on one species at N = 2000, whose factor outgrows the caches (docs/performance.md,
-// "Preconditioners"). Below, its rounding would cost an iteration per solve, so it is applied as
-// computed (the accuracy study's reference).
+// least kSingleFactorTolerance the factor is applied in float, kept rounded to float (an exact
+// factor: about 1e-7 relative error) or to binary16 (one without weak couplings, approximate
+// anyway): far below its staleness at the scenes' CG tolerances, and a half or a quarter of the
+// memory traffic (docs/performance.md, "Preconditioners"). Below, its rounding would cost an
+// iteration per solve, so it is applied as computed (the accuracy study's reference).
 inline constexpr double kSingleFactorTolerance = 1e-6;
 
 // Above this fill (the exact factor's off-diagonal blocks per off-diagonal block of R) the lagged
@@ -42,6 +42,11 @@ inline constexpr double kSingleFactorTolerance = 1e-6;
 // fill 2.2x (N = 500, where the exact factor is faster) and 3.0x (N = 2000, where dropping is
 // 1.1-1.2x faster), one species at N = 2000 32x.
 inline constexpr double kSparseFactorFill = 2.5;
+
+// Where weak couplings are dropped, so is the factor's own fill coupled more weakly than this
+// (BlockLdlt::compute's fill_drop): on one species at N = 2000 it keeps 13 % of L's blocks for
+// the same CG iterations and steps (docs/performance.md).
+inline constexpr double kFactorFillDrop = 0.01;
 
 struct ForceBalanceSettings {
   LinearSolverKind solver = LinearSolverKind::cg;  // fastest measured (docs/performance.md)
