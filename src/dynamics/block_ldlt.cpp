@@ -80,75 +80,83 @@ std::size_t BlockLdlt::exact_factor_blocks(const ResistanceMatrix& r) {
 
 namespace {
 
+// A block less a sum of products a b^T of 6x6 blocks, accumulated.
+#if defined(THICKEN_AVX512)
+// Column c of the block, 6 lanes of a register, takes a column of a times the broadcast entry
+// (c, m) of b for each m: 36 fused multiply-adds on two sets of six accumulators, so that no
+// chain waits on the last: 1.8x faster factorisations than Eigen's fixed-size product on one
+// species, 1.4x on the N = 2000 mixture (bench/resistance_kernels).
+class BlockLessProducts {
+ public:
+  explicit BlockLessProducts(const Mat6& r) {
+#pragma GCC unroll 6
+    for (int c = 0; c < 6; ++c) {
+      even_[c] = _mm512_maskz_loadu_pd(kSix, r.data() + 6 * c);
+      odd_[c] = _mm512_setzero_pd();
+    }
+  }
+  void subtract(const Mat6& a, const Mat6& b) {
+    const double* x = a.data();
+    const double* y = b.data();
+#pragma GCC unroll 3
+    for (int m = 0; m < 6; m += 2) {
+      const __m512d a0 = _mm512_maskz_loadu_pd(kSix, x + 6 * m);
+      const __m512d a1 = _mm512_maskz_loadu_pd(kSix, x + 6 * (m + 1));
+#pragma GCC unroll 6
+      for (int c = 0; c < 6; ++c) {
+        even_[c] = _mm512_fnmadd_pd(a0, _mm512_set1_pd(y[6 * m + c]), even_[c]);
+        odd_[c] = _mm512_fnmadd_pd(a1, _mm512_set1_pd(y[6 * (m + 1) + c]), odd_[c]);
+      }
+    }
+  }
+  Mat6 result() const {
+    Mat6 s;
+#pragma GCC unroll 6
+    for (int c = 0; c < 6; ++c)
+      _mm512_mask_storeu_pd(s.data() + 6 * c, kSix, _mm512_add_pd(even_[c], odd_[c]));
+    return s;
+  }
+
+ private:
+  static constexpr __mmask8 kSix = 0x3f;
+  __m512d even_[6], odd_[6];
+};
+#else
+class BlockLessProducts {
+ public:
+  explicit BlockLessProducts(const Mat6& r) : s_(r) {}
+  void subtract(const Mat6& a, const Mat6& b) { s_.noalias() -= a * b.transpose(); }
+  Mat6 result() const { return s_; }
+
+ private:
+  Mat6 s_;
+};
+#endif
+
 // r - sum of w_t L_q^T over the entries that row i's columns before the block (t) and row k's
-// columns (q) have in common: the merge of two increasing lists, and the factorisation's
-// innermost loop (9.2 M updates for one species at N = 2000).
+// columns (q) have in common, skipping dropped (zero) blocks: the merge of two increasing lists,
+// and the factorisation's innermost loop (9.2 M updates for one species' complete factor at
+// N = 2000).
 Mat6 updated_block(const Mat6& r, const std::uint32_t* columns_i, std::size_t count_i,
                    const Mat6* w, const char* dropped_i, const std::uint32_t* columns_k,
                    std::size_t count_k, const Mat6* l_k, const char* dropped_k,
                    std::size_t& updates) {
-#if defined(THICKEN_AVX512)
-  // Column c of the block, 6 lanes of a register, takes a column of w_t times the broadcast
-  // entry (c, m) of L_q for each m: 36 fused multiply-adds on two sets of six accumulators, so
-  // that no chain waits on the last: 1.8x faster factorisations than Eigen's fixed-size product
-  // on one species, 1.4x on the N = 2000 mixture (bench/resistance_kernels).
-  constexpr __mmask8 kSix = 0x3f;
-  __m512d even[6], odd[6];
-#pragma GCC unroll 6
-  for (int c = 0; c < 6; ++c) {
-    even[c] = _mm512_maskz_loadu_pd(kSix, r.data() + 6 * c);
-    odd[c] = _mm512_setzero_pd();
-  }
+  BlockLessProducts s(r);
   for (std::size_t t = 0, q = 0; t < count_i && q < count_k;) {
     if (columns_i[t] < columns_k[q]) {
       ++t;
     } else if (columns_k[q] < columns_i[t]) {
       ++q;
-    } else if (dropped_i[t] || dropped_k[q]) {  // a zero block
-      ++t;
-      ++q;
     } else {
-      const double* a = w[t].data();
-      const double* b = l_k[q].data();
-#pragma GCC unroll 3
-      for (int m = 0; m < 6; m += 2) {
-        const __m512d a0 = _mm512_maskz_loadu_pd(kSix, a + 6 * m);
-        const __m512d a1 = _mm512_maskz_loadu_pd(kSix, a + 6 * (m + 1));
-#pragma GCC unroll 6
-        for (int c = 0; c < 6; ++c) {
-          even[c] = _mm512_fnmadd_pd(a0, _mm512_set1_pd(b[6 * m + c]), even[c]);
-          odd[c] = _mm512_fnmadd_pd(a1, _mm512_set1_pd(b[6 * (m + 1) + c]), odd[c]);
-        }
+      if (!dropped_i[t] && !dropped_k[q]) {
+        s.subtract(w[t], l_k[q]);
+        ++updates;
       }
-      ++updates;
       ++t;
       ++q;
     }
   }
-  Mat6 s;
-#pragma GCC unroll 6
-  for (int c = 0; c < 6; ++c)
-    _mm512_mask_storeu_pd(s.data() + 6 * c, kSix, _mm512_add_pd(even[c], odd[c]));
-  return s;
-#else
-  Mat6 s = r;
-  for (std::size_t t = 0, q = 0; t < count_i && q < count_k;) {
-    if (columns_i[t] < columns_k[q]) {
-      ++t;
-    } else if (columns_k[q] < columns_i[t]) {
-      ++q;
-    } else if (dropped_i[t] || dropped_k[q]) {
-      ++t;
-      ++q;
-    } else {
-      s.noalias() -= w[t] * l_k[q].transpose();
-      ++updates;
-      ++t;
-      ++q;
-    }
-  }
-  return s;
-#endif
+  return s.result();
 }
 
 }  // namespace
@@ -272,13 +280,15 @@ bool BlockLdlt::keep_half_copy() {
     }
   l_half_.resize(36 * l_.size());
   l_transposed_half_.resize(36 * l_.size());
+  const auto half = [](double x) {
+    const __m128i h = _mm_cvtps_ph(_mm_set_ss(static_cast<float>(x)), _MM_FROUND_TO_NEAREST_INT);
+    return static_cast<std::uint16_t>(_mm_extract_epi16(h, 0));
+  };
   for (std::size_t p = 0; p < l_.size(); ++p) {
     const Mat6 t = l_[p].transpose();
     for (int e = 0; e < 36; ++e) {
-      l_half_[36 * p + e] =
-          _cvtss_sh(static_cast<float>(l_[p].data()[e]), _MM_FROUND_TO_NEAREST_INT);
-      l_transposed_half_[36 * position[p] + e] =
-          _cvtss_sh(static_cast<float>(t.data()[e]), _MM_FROUND_TO_NEAREST_INT);
+      l_half_[36 * p + e] = half(l_[p].data()[e]);
+      l_transposed_half_[36 * position[p] + e] = half(t.data()[e]);
     }
   }
   return true;
