@@ -46,7 +46,7 @@ void BlockLdlt::analyse(const ResistanceMatrix& r) {
   // Elimination tree (Liu's algorithm with path compression), then the row patterns of L: row i
   // holds every node on the tree paths from R's entries of row i up to i.
   std::vector<int> parent(n_, -1), ancestor(n_, -1), mark(n_, -1);
-  row_begin_.assign(n_ + 1, 0);
+  pattern_begin_.assign(n_ + 1, 0);
   std::vector<std::vector<std::uint32_t>> rows(n_);
   for (std::size_t i = 0; i < n_; ++i) {
     for (std::uint32_t j : lower[i]) {
@@ -65,17 +65,17 @@ void BlockLdlt::analyse(const ResistanceMatrix& r) {
       }
     }
     std::sort(rows[i].begin(), rows[i].end());
-    row_begin_[i + 1] = row_begin_[i] + rows[i].size();
+    pattern_begin_[i + 1] = pattern_begin_[i] + rows[i].size();
   }
-  column_.resize(row_begin_[n_]);
+  pattern_column_.resize(pattern_begin_[n_]);
   for (std::size_t i = 0; i < n_; ++i)
-    std::copy(rows[i].begin(), rows[i].end(), column_.begin() + row_begin_[i]);
+    std::copy(rows[i].begin(), rows[i].end(), pattern_column_.begin() + pattern_begin_[i]);
 }
 
 std::size_t BlockLdlt::exact_factor_blocks(const ResistanceMatrix& r) {
   BlockLdlt symbolic;
   symbolic.analyse(r);
-  return symbolic.column_.size();
+  return symbolic.pattern_column_.size();
 }
 
 namespace {
@@ -133,14 +133,12 @@ class BlockLessProducts {
 };
 #endif
 
-// r - sum of w_t L_q^T over the entries that row i's columns before the block (t) and row k's
-// columns (q) have in common, skipping dropped (zero) blocks: the merge of two increasing lists,
-// and the factorisation's innermost loop (9.2 M updates for one species' complete factor at
-// N = 2000).
+// r - sum of w_t L_q^T over the columns that row i's blocks made so far (t) and row k's blocks
+// (q) have in common: the merge of two increasing lists, and the factorisation's innermost loop
+// (9.2 M updates for one species' complete factor at N = 2000).
 Mat6 updated_block(const Mat6& r, const std::uint32_t* columns_i, std::size_t count_i,
-                   const Mat6* w, const char* dropped_i, const std::uint32_t* columns_k,
-                   std::size_t count_k, const Mat6* l_k, const char* dropped_k,
-                   std::size_t& updates) {
+                   const Mat6* w, const std::uint32_t* columns_k, std::size_t count_k,
+                   const Mat6* l_k, std::size_t& updates) {
   BlockLessProducts s(r);
   for (std::size_t t = 0, q = 0; t < count_i && q < count_k;) {
     if (columns_i[t] < columns_k[q]) {
@@ -148,10 +146,8 @@ Mat6 updated_block(const Mat6& r, const std::uint32_t* columns_i, std::size_t co
     } else if (columns_k[q] < columns_i[t]) {
       ++q;
     } else {
-      if (!dropped_i[t] && !dropped_k[q]) {
-        s.subtract(w[t], l_k[q]);
-        ++updates;
-      }
+      s.subtract(w[t], l_k[q]);
+      ++updates;
       ++t;
       ++q;
     }
@@ -159,54 +155,82 @@ Mat6 updated_block(const Mat6& r, const std::uint32_t* columns_i, std::size_t co
   return s.result();
 }
 
+// A block of R below the diagonal in the new order: its column there and its index in R.
+struct LowerBlock {
+  std::uint32_t column, block;
+};
+
 }  // namespace
 
 bool BlockLdlt::factorise(const ResistanceMatrix& r, double fill_drop) {
   analyse(r);
-  l_.assign(column_.size(), Mat6::Zero());
-  dropped_.assign(column_.size(), 0);
+  // R's blocks by row of the new order, each row by column, to be read as row i is made.
+  const auto& blocks = r.off_diagonal();
+  const auto row_of = [&](const auto& b) { return std::max(new_of_old_[b.i], new_of_old_[b.j]); };
+  std::vector<std::size_t> lower_begin(n_ + 1, 0);
+  for (const auto& b : blocks) ++lower_begin[row_of(b) + 1];
+  std::partial_sum(lower_begin.begin(), lower_begin.end(), lower_begin.begin());
+  std::vector<LowerBlock> lower(blocks.size());
+  {
+    std::vector<std::size_t> fill(lower_begin.begin(), lower_begin.end() - 1);
+    for (std::size_t e = 0; e < blocks.size(); ++e)
+      lower[fill[row_of(blocks[e])]++] = {
+          std::min(new_of_old_[blocks[e].i], new_of_old_[blocks[e].j]),
+          static_cast<std::uint32_t>(e)};
+  }
+  for (std::size_t i = 0; i < n_; ++i)
+    std::sort(lower.begin() + static_cast<std::ptrdiff_t>(lower_begin[i]),
+              lower.begin() + static_cast<std::ptrdiff_t>(lower_begin[i + 1]),
+              [](const LowerBlock& a, const LowerBlock& b) { return a.column < b.column; });
+
   d_.resize(n_);
   d_inverse_.resize(n_);
   for (std::size_t p = 0; p < n_; ++p) d_[new_of_old_[p]] = r.diagonal()[p];
-  for (const auto& b : r.off_diagonal()) {
-    const std::uint32_t p = new_of_old_[b.i], q = new_of_old_[b.j];
-    const std::uint32_t row = std::max(p, q), col = std::min(p, q);
-    const auto first = column_.begin() + static_cast<std::ptrdiff_t>(row_begin_[row]);
-    const auto last = column_.begin() + static_cast<std::ptrdiff_t>(row_begin_[row + 1]);
-    const auto at = static_cast<std::size_t>(std::lower_bound(first, last, col) - column_.begin());
-    l_[at] += p > q ? b.block : Mat6(b.block.transpose());  // stored as rows i, columns j
-  }
   // Up-looking: L_ik = (R_ik - sum_{m<k} L_im D_m L_km^T) D_k^-1, D_i = R_ii - sum_k L_ik D_k
-  // L_ik^T. Row i's products L_im D_m are kept (in w) as they are made: one 6x6 product per
-  // update instead of two.
+  // L_ik^T, over the symbolic pattern of row i. Only the blocks kept are stored (a dropped one is
+  // zero), so the factor's memory is that of the blocks it keeps. Row i's products L_im D_m are
+  // kept (in w) as they are made: one 6x6 product per update instead of two.
   std::size_t longest = 0;
   for (std::size_t i = 0; i < n_; ++i)
-    longest = std::max(longest, row_begin_[i + 1] - row_begin_[i]);
+    longest = std::max(longest, pattern_begin_[i + 1] - pattern_begin_[i]);
   std::vector<Mat6> w(longest);
+  row_begin_.assign(n_ + 1, 0);
+  column_.clear();
+  l_.clear();
+  if (fill_drop == 0.0) {  // an exact factor fills the pattern
+    column_.reserve(pattern_column_.size());
+    l_.reserve(pattern_column_.size());
+  }
   updates_ = 0;
   dropped_blocks_ = 0;
   for (std::size_t i = 0; i < n_; ++i) {
-    const std::size_t begin = row_begin_[i], end = row_begin_[i + 1];
+    const std::size_t row_start = column_.size();
     const double r_ii = d_[i].cwiseAbs().maxCoeff();
     Mat6 d = d_[i];
-    for (std::size_t p = begin; p < end; ++p) {
-      const std::uint32_t k = column_[p];
+    std::size_t next = lower_begin[i];
+    for (std::size_t p = pattern_begin_[i]; p < pattern_begin_[i + 1]; ++p) {
+      const std::uint32_t k = pattern_column_[p];
+      Mat6 r_ik = Mat6::Zero();
+      for (; next < lower_begin[i + 1] && lower[next].column == k; ++next) {
+        const auto& b = blocks[lower[next].block];
+        r_ik += new_of_old_[b.i] > new_of_old_[b.j] ? b.block : Mat6(b.block.transpose());
+      }
       const std::size_t k_begin = row_begin_[k];
-      const Mat6 s =
-          updated_block(l_[p], column_.data() + begin, p - begin, w.data(), dropped_.data() + begin,
-                        column_.data() + k_begin, row_begin_[k + 1] - k_begin, l_.data() + k_begin,
-                        dropped_.data() + k_begin, updates_);
+      const Mat6 s = updated_block(r_ik, column_.data() + row_start, column_.size() - row_start,
+                                   w.data(), column_.data() + k_begin, row_begin_[k + 1] - k_begin,
+                                   l_.data() + k_begin, updates_);
       // s = L_ik D_k couples i and k as R's blocks do: weak, it is dropped (a zero block).
       if (fill_drop > 0.0 &&
           s.cwiseAbs().maxCoeff() < fill_drop * std::sqrt(d_[k].cwiseAbs().maxCoeff() * r_ii)) {
-        dropped_[p] = 1;
         ++dropped_blocks_;
         continue;
       }
-      w[p - begin] = s;
-      l_[p].noalias() = s * d_inverse_[k];
-      d.noalias() -= l_[p] * s.transpose();  // L_ik D_k L_ik^T = L_ik s^T, since s = L_ik D_k
+      w[column_.size() - row_start] = s;
+      column_.push_back(k);
+      l_.push_back(s * d_inverse_[k]);
+      d.noalias() -= l_.back() * s.transpose();  // L_ik D_k L_ik^T = L_ik s^T, since s = L_ik D_k
     }
+    row_begin_[i + 1] = column_.size();
     const Eigen::LLT<Mat6> llt(d);
     if (llt.info() != Eigen::Success || !(llt.matrixLLT().diagonal().minCoeff() > 0.0)) {
       if (fill_drop > 0.0) return false;
@@ -216,20 +240,10 @@ bool BlockLdlt::factorise(const ResistanceMatrix& r, double fill_drop) {
     d_[i] = d;
     d_inverse_[i] = llt.solve(Mat6::Identity());
   }
-  if (dropped_blocks_ > 0) {  // the zero blocks go, so that no substitution reads them
-    std::size_t kept = 0;
-    for (std::size_t i = 0; i < n_; ++i) {
-      const std::size_t begin = row_begin_[i];
-      row_begin_[i] = kept;
-      for (std::size_t p = begin; p < row_begin_[i + 1]; ++p) {
-        if (dropped_[p]) continue;
-        column_[kept] = column_[p];
-        l_[kept++] = l_[p];
-      }
-    }
-    row_begin_[n_] = kept;
-    column_.resize(kept);
-    l_.resize(kept);
+  // An exact factor (an incomplete one's fallback) leaves room for the whole pattern: not kept.
+  if (l_.capacity() > 2 * l_.size()) {
+    l_.shrink_to_fit();
+    column_.shrink_to_fit();
   }
   return true;
 }

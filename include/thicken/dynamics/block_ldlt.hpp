@@ -44,6 +44,9 @@ class BlockLdlt {
   std::size_t particles() const { return n_; }
   std::size_t factor_blocks() const { return column_.size(); }    // off-diagonal blocks of L
   std::size_t dropped_blocks() const { return dropped_blocks_; }  // by the last compute
+  // The blocks of L the factor's storage has room for: no more than twice factor_blocks(), so
+  // that an incomplete factor's memory is that of the blocks it keeps.
+  std::size_t stored_blocks() const { return l_.capacity(); }
   // The off-diagonal blocks of L an exact factor of r would have: its ordering and symbolic
   // analysis only, no arithmetic.
   static std::size_t exact_factor_blocks(const ResistanceMatrix& r);
@@ -55,7 +58,7 @@ class BlockLdlt {
   double cost_in_iterations(std::size_t matrix_blocks) const;
 
  private:
-  void analyse(const ResistanceMatrix& r);
+  void analyse(const ResistanceMatrix& r);  // the ordering and the exact factor's pattern
   bool factorise(const ResistanceMatrix& r, double fill_drop);  // false: an incomplete one broke
   bool keep_half_copy();  // false (and nothing kept) where an entry is beyond binary16's range
   void apply_half(Eigen::VectorXf& w) const;
@@ -64,11 +67,12 @@ class BlockLdlt {
   std::size_t n_ = 0;
   std::size_t updates_ = 0;
   std::size_t dropped_blocks_ = 0;
-  std::vector<char> dropped_;  // by block of the symbolic pattern, while factorising
   std::vector<std::uint32_t> old_of_new_, new_of_old_;
+  std::vector<std::size_t> pattern_begin_;  // the exact factor's rows, as row_begin_ and column_
+  std::vector<std::uint32_t> pattern_column_;
   std::vector<std::size_t> row_begin_;  // row i of L: entries row_begin_[i] .. row_begin_[i+1]
   std::vector<std::uint32_t> column_;   // increasing within a row, all < i
-  std::vector<Mat6> l_;                 // L's blocks (R's blocks while factorising)
+  std::vector<Mat6> l_;                 // L's blocks
   std::vector<Mat6> d_, d_inverse_;     // pivot blocks and their inverses
   using Mat6f = Eigen::Matrix<float, 6, 6>;
   std::vector<Mat6f> l_single_, d_inverse_single_;  // the float copy (d_inverse_single_ also

@@ -140,6 +140,21 @@ TEST(BlockLdlt, AnIncompleteFactorDropsWeakFillAndFallsBackToTheExactOneWhereItB
   EXPECT_LT((dense(m) * x - b).norm(), 1e-12 * b.norm());
 }
 
+// The incomplete factor stores only the blocks it keeps, also after an exact factor (its
+// fallback) has had room for the whole pattern.
+TEST(BlockLdlt, AnIncompleteFactorStoresOnlyTheBlocksItKeeps) {
+  const ResistanceMatrix m = assemble(dense_configuration(150, 0.5, 2), 0.2);
+  BlockLdlt f;
+  f.compute(m, ReducedCopy::none, 0.0);
+  ASSERT_EQ(f.stored_blocks(), BlockLdlt::exact_factor_blocks(m));
+  f.compute(m, ReducedCopy::none, 0.01);
+  ASSERT_LT(2 * f.factor_blocks(), BlockLdlt::exact_factor_blocks(m));
+  EXPECT_LE(f.stored_blocks(), 2 * f.factor_blocks());
+  BlockLdlt fresh;
+  fresh.compute(m, ReducedCopy::none, 0.01);
+  EXPECT_LE(fresh.stored_blocks(), 2 * fresh.factor_blocks());
+}
+
 TEST(BlockLdlt, RefusesAMatrixThatIsNotPositiveDefinite) {
   ResistanceMatrix broken;
   std::vector<double> t(40, 1.0), r(40, 1.0);
