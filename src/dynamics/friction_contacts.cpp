@@ -250,6 +250,11 @@ void FrictionContacts::component_scales(std::span<double> scale) const {
   std::fill(scale.begin(), scale.end(), length);
 }
 
+double FrictionContacts::position_scale_bound() const {
+  return IntegratorSettings::position_scale * law_.critical_load() /
+         contact_.params().normal_stiffness;
+}
+
 void FrictionContacts::observe(std::span<const Vec3> r, double strain,
                                std::span<const double> springs, Observation& o) const {
   o.has_friction = true;

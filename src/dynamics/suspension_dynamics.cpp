@@ -163,15 +163,17 @@ std::vector<double> SuspensionDynamics::initial_state() const {
 }
 
 void SuspensionDynamics::component_scales(std::span<double> scale) const {
-  // A position is accurate relative to its particle's size, the strain relative to 1
-  // (IntegratorSettings::rtol).
-  for (std::size_t i = 0; i < particles_.size(); ++i)
-    for (int k = 0; k < 3; ++k) scale[3 * i + k] = particles_.radius[i];
-  scale[strain_index()] = 1.0;
+  // A position is accurate relative to its particle's size, or finer where a contact law needs
+  // it to resolve its switches; the strain relative to 1 (IntegratorSettings::rtol).
+  double bound = std::numeric_limits<double>::infinity();
   for_each_law(laws_, head_dimension(),
                [&](const StatefulContactLaw& law, std::size_t at, std::size_t) {
                  law.component_scales(scale.subspan(at, law.dimension()));
+                 bound = std::min(bound, law.position_scale_bound());
                });
+  for (std::size_t i = 0; i < particles_.size(); ++i)
+    for (int k = 0; k < 3; ++k) scale[3 * i + k] = std::min(bound, particles_.radius[i]);
+  scale[strain_index()] = 1.0;
 }
 
 double SuspensionDynamics::largest_step(std::span<const double>, std::span<const double>,

@@ -16,6 +16,10 @@
 #include "thicken/integrate/vectorised_operations.hpp"
 
 namespace thicken {
+
+namespace {
+constexpr int kMaxErrorTestFailures = 20;
+}
 namespace {
 
 std::string flag_name(int flag) {
@@ -155,6 +159,10 @@ void CvodeIntegrator::create(double t0, double first_step) {
         "CVodeSetErrHandlerFn");
   check(CVodeWFtolerances(h_->mem, &CvodeCallbacks::weights), "CVodeWFtolerances");
   check(CVodeSetMaxNumSteps(h_->mem, settings_.max_steps), "CVodeSetMaxNumSteps");
+  // A force jump that does not restart CVODE (RestartPolicy::on_state_jumps) is absorbed by
+  // cutting the step until the jump's error passes; CVODE's 7 failures cut it by about 1e-5,
+  // too little at rtol 1e-10 with positions held to overlaps of F*.
+  check(CVodeSetMaxErrTestFails(h_->mem, kMaxErrorTestFailures), "CVodeSetMaxErrTestFails");
   if (settings_.max_step > 0.0)
     check(CVodeSetMaxStep(h_->mem, settings_.max_step), "CVodeSetMaxStep");
   if (first_step > 0.0) check(CVodeSetInitStep(h_->mem, first_step), "CVodeSetInitStep");

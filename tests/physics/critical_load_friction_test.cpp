@@ -311,6 +311,33 @@ TEST(CriticalLoad, ALoadHoveringAtFStarDoesNotChatter) {
   }
 }
 
+// Where friction switches at F*, the error test holds a position to 100 overlaps F*/k_n (0.1 a
+// here), so that at the default rtol the normal force it allows is F*/10: below the onset of
+// thickening a contact must not cross F* through integration error. Without friction the radius.
+TEST(CriticalLoad, ThePositionsAreHeldFinelyEnoughToResolveTheCriticalLoad) {
+  auto scales = [](const SuspensionDynamics& system) {
+    std::vector<double> scale(system.dimension());
+    system.component_scales(scale);
+    return scale;
+  };
+  FrictionParams friction;
+  friction.critical_load = 0.5;
+  const SuspensionDynamics frictional(pair_along_x(0.0), RateControl{1.0}, squeeze_terms(0.1),
+                                      NeighbourSettings{0.5}, {}, {friction});
+  const std::vector<double> with = scales(frictional);
+  for (int k = 0; k < 6; ++k) EXPECT_DOUBLE_EQ(with[k], 100.0 * 0.5 / kn) << k;
+  EXPECT_LE(IntegratorSettings{}.rtol * with[0] * kn, 0.1 * friction.critical_load);
+  const SuspensionDynamics frictionless(pair_along_x(0.0), RateControl{1.0}, squeeze_terms(0.1),
+                                        NeighbourSettings{0.5}, {}, {});
+  const std::vector<double> without = scales(frictionless);
+  for (int k = 0; k < 6; ++k) EXPECT_DOUBLE_EQ(without[k], 1.0) << k;
+  // A critical load whose overlap is beyond a hundredth of the radius leaves the radius.
+  friction.critical_load = 20.0;
+  const SuspensionDynamics soft(pair_along_x(0.0), RateControl{1.0}, squeeze_terms(0.1),
+                                NeighbourSettings{0.5}, {}, {friction});
+  EXPECT_DOUBLE_EQ(scales(soft)[0], 1.0);
+}
+
 // A frictional doublet in shear flow: two unit spheres stacked along the gradient direction,
 // held together by F0; the flow tries to slide them past each other.
 struct DoubletRun {

@@ -75,6 +75,8 @@ class FrictionContacts final : public StatefulContactLaw {
   void root_jumps(std::span<EventJump> jump) const override;
   EventJump on_roots(std::span<const double> springs, std::span<const int> which) override;
   void component_scales(std::span<double> scale) const override;
+  // IntegratorSettings::position_scale overlaps F*/k_n.
+  double position_scale_bound() const override;
 
   // The frictional and the sliding contacts by type, their tangential stress by type, and the
   // frictional contacts' share of the normal contact stress (M9).

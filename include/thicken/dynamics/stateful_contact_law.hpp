@@ -10,6 +10,7 @@
 // make_stateful_contact_laws (dynamics/stateful_contact_laws.cpp) from its scene parameters, and
 // give DynamicsSnapshot and io/checkpoint_file the state it must carry through a checkpoint.
 // Nothing in the ODE system changes.
+#include <limits>
 #include <span>
 #include <string_view>
 #include <utility>
@@ -73,6 +74,9 @@ class StatefulContactLaw {
   virtual EventJump on_roots(std::span<const double> state, std::span<const int> which) = 0;
   // The natural size of each coordinate of its slice in the error test.
   virtual void component_scales(std::span<double> scale) const = 0;
+  // The largest natural size of a particle's position in the error test that resolves its
+  // switches (infinite: the law asks nothing of the positions).
+  virtual double position_scale_bound() const { return std::numeric_limits<double>::infinity(); }
 
   // Its counts at (r, strain) into o, its stress part split by contact type
   // (o.typed_stress_parts; its total comes from virial()), and its shares of the other parts

@@ -49,6 +49,13 @@ struct IntegratorSettings {
   // same accuracy (docs/performance.md, "Why CVODE takes many steps").
   // A constant: 30 and 100 only traded error for time as a looser rtol does (docs/accuracy.md).
   static constexpr double spring_scale = 10.0;
+  // Where a contact law switches at a critical load F*, a position's natural size in the error
+  // test is at most this many overlaps F*/k_n (the overlap at which a contact's normal force
+  // reaches F*), and never more than its particle's radius. At the default rtol a normal force is
+  // then held to about F*/10. Held to the radius (1e-3 a against F*'s 1e-4 a at the paper's
+  // k_n), integration error alone pushed contacts across F* below the onset of thickening:
+  // spurious friction switches, steps cut at them and eta_r 2-7 % high (docs/accuracy.md).
+  static constexpr double position_scale = 100.0;
   // CVODE's Newton (or fixed-point) convergence coefficient (CVodeSetNonlinConvCoef; CVODE's own
   // default 0.1): 0.3 saves 17 % of the right-hand sides at no loss of accuracy.
   static constexpr double nonlinear_convergence = 0.3;
