@@ -5,7 +5,7 @@
 
 BASE and REPLACEMENT are `thicken sweep ... --collect` flow curves (flowcurve.csv). Every row of
 BASE whose run name is in REPLACEMENT is replaced by that row; REPLACEMENT's other rows are
-added. OUT must not exist; `thicken analyze OUT.csv --out DIR` then fits the merged curve.
+added. OUT has REPLACEMENT's columns (a newer thicken's extra ones are empty in BASE's rows). OUT must not exist; `thicken analyze OUT.csv --out DIR` then fits the merged curve.
 """
 import csv
 import os
@@ -24,8 +24,14 @@ def main():
         reader = csv.DictReader(f)
         fields = reader.fieldnames
         replacement = {row["run"]: row for row in reader}
-    if base and set(base[0].keys()) != set(fields):
-        sys.exit(f"merge_flowcurves: {base_path} and {replacement_path} have different columns")
+    base_fields = list(base[0].keys()) if base else []
+    if set(base_fields) - set(fields):
+        sys.exit(f"merge_flowcurves: {base_path} has columns {replacement_path} lacks: "
+                 f"{sorted(set(base_fields) - set(fields))}")
+    # A newer thicken may write more columns (left empty in BASE's rows).
+    for row in base:
+        for field in fields:
+            row.setdefault(field, "")
     replaced = sum(1 for row in base if row["run"] in replacement)
     rows = [replacement.pop(row["run"], row) for row in base] + list(replacement.values())
     with open(out_path, "x", newline="") as f:
