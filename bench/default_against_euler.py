@@ -17,7 +17,6 @@ import csv
 import json
 import os
 import re
-import subprocess
 import sys
 import tempfile
 
@@ -25,6 +24,8 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
 CAMPAIGN = os.path.join(ROOT, "results", "guy2020")
 FIXED_STRAIN = 1e-4
+sys.path.insert(0, HERE)
+from campaign_estimate import cpu_run  # noqa: E402
 
 
 def grid(xis):
@@ -55,22 +56,10 @@ def scene_text(scene, final, strain, integrator):
 
 
 def run(thicken, text, workdir):
-    """(CPU s of the child, its summary) of one scene."""
-    os.makedirs(workdir)
-    scene = os.path.join(workdir, "scene.toml")
-    with open(scene, "w") as f:
-        f.write(text)
-    out, timing = os.path.join(workdir, "out"), os.path.join(workdir, "time.txt")
-    done = subprocess.run(["/usr/bin/time", "-f", "%U %S", "-o", timing, thicken, "run", scene,
-                           "--out", out, "--quiet"], stdout=subprocess.DEVNULL,
-                          stderr=subprocess.PIPE, text=True)
-    if done.returncode != 0:
-        last = done.stderr.strip().splitlines()[-1:] or ["(no message)"]
-        raise SystemExit(f"default_against_euler: {scene} failed: {last[0]}")
-    with open(timing) as f:
-        user, system = (float(v) for v in f.read().split()[-2:])
+    """(CPU s of the child, its summary) of one scene (bench/campaign_estimate.py runs it)."""
+    cpu, out = cpu_run(thicken, text, workdir)
     with open(os.path.join(out, "summary.json")) as f:
-        return user + system, json.load(f)
+        return cpu, json.load(f)
 
 
 def main():
