@@ -5,6 +5,7 @@
 #include <Eigen/SparseCore>
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <numeric>
 
@@ -230,6 +231,7 @@ bool BlockLdlt::factorise(const ResistanceMatrix& r, double fill_drop) {
       l_.push_back(s * d_inverse_[k]);
       d.noalias() -= l_.back() * s.transpose();  // L_ik D_k L_ik^T = L_ik s^T, since s = L_ik D_k
     }
+    assert(next == lower_begin[i + 1]);  // every block of R lies on the pattern
     row_begin_[i + 1] = column_.size();
     const Eigen::LLT<Mat6> llt(d);
     if (llt.info() != Eigen::Success || !(llt.matrixLLT().diagonal().minCoeff() > 0.0)) {

@@ -54,7 +54,8 @@ struct IntegratorSettings {
   // reaches F*), and never more than its particle's radius. At the default rtol a normal force is
   // then held to about F*/10. Held to the radius (1e-3 a against F*'s 1e-4 a at the paper's
   // k_n), integration error alone pushed contacts across F* below the onset of thickening:
-  // spurious friction switches, steps cut at them and eta_r 2-7 % high (docs/accuracy.md).
+  // spurious friction switches, steps cut at them, Z far too low and eta_r 1-5 % high
+  // (docs/accuracy.md).
   static constexpr double position_scale = 100.0;
   // CVODE's Newton (or fixed-point) convergence coefficient (CVodeSetNonlinConvCoef; CVODE's own
   // default 0.1): 0.3 saves 17 % of the right-hand sides at no loss of accuracy.
