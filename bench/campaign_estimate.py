@@ -46,7 +46,7 @@ def cpu_run(thicken, text, workdir):
                           stderr=subprocess.PIPE, text=True)
     if done.returncode != 0:
         last = done.stderr.strip().splitlines()[-1:] or ["(no message)"]
-        raise SystemExit(f"campaign_estimate: {scene} failed: {last[0]}")
+        raise SystemExit(f"{os.path.basename(sys.argv[0])}: {scene} failed: {last[0]}")
     with open(timing) as f:
         user, system = (float(v) for v in f.read().split()[-2:])
     return user + system, out
