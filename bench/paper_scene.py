@@ -5,14 +5,16 @@ unit strain and the time split of summary.json. A figure printer, not a test.
 
     /usr/bin/python3 bench/paper_scene.py [--thicken build/thicken] [--n 500 2000]
         [--xi 0.2 1] [--stress 1 10] [--strain 0.3] [--from CONFIG.xyz] [--baseline]
-        [--integrator KEY=VALUE ...] [--repeat 1] [--keep DIR] [--warmup STRAIN]
+        [--integrator KEY=VALUE ...] [--friction KEY=VALUE ...] [--repeat 1] [--keep DIR]
+        [--warmup STRAIN]
 
 Each case starts from the stored warmed-up configuration bench/configs/paper_n<N>_xi<xi>.xyz when
 there is one (the paper's scene sheared at sigma/sigma0 = 1 to strain 1 (N = 500) or 0.4
 (N = 2000), springs relaxed), else from a generated one (then the figures include the start-up
 transient); --from overrides both, and its particles then fix N and xi. --baseline also runs the
 fixed-step Euler baseline at LF-DEM's disp_max = 1e-3 on every case. --integrator sets extra
-[integrator] keys (rtol=1e-3). CPU seconds are the child's user + system time; several repeats
+[integrator] keys (rtol=1e-3), --friction extra [terms.friction] keys of the measured runs, not of
+the warm-ups (coulomb_bound='"mu_fn"': the scaling study compares the bounds from one start). CPU seconds are the child's user + system time; several repeats
 give the median. --warmup shears a generated configuration by STRAIN at sigma/sigma0 = 1 first
 (where no configuration is stored, or always with --warmup-all) and starts from its end: the
 scaling study over N uses it, all sizes from the same kind of start. Peak resident memory comes
@@ -39,9 +41,10 @@ def stored_configuration(n, xi):
     return path if os.path.exists(path) else None
 
 
-def scene_text(n, xi, stress, strain, start, integrator=None):
+def scene_text(n, xi, stress, strain, start, integrator=None, friction=None):
     with open(os.path.join(ROOT, "examples", "guy2020", "scene.toml")) as f:
         lines = f.read().splitlines()
+    extra = {"[integrator]": integrator or {}, "[terms.friction]": friction or {}}
     out, section = [], None
     for line in lines:
         s = line.strip()
@@ -62,14 +65,20 @@ def scene_text(n, xi, stress, strain, start, integrator=None):
             line = "average_from = 0.0"
         elif section == "[run]" and key == "average_to":
             line = f"average_to = {strain}"
-        if section == "[integrator]" and integrator and key in integrator:
+        if key in extra.get(section, {}):
             continue
         out.append(line)
         if s == "[particles]" and start:
             out.append(f'file = "{os.path.abspath(start)}"')
-        if s == "[integrator]" and integrator:
-            out += [f"{k} = {v}" for k, v in integrator.items()]
+        out += [f"{k} = {v}" for k, v in extra.get(s, {}).items()]
     return "\n".join(out) + "\n"
+
+
+def switches(summary):
+    """The friction switches of a run (0 without friction)."""
+    events = summary.get("events", {})
+    return sum(events.get(k, 0) for k in ("friction_on", "friction_off", "stick_to_slide",
+                                           "slide_to_stick"))
 
 
 def run_case(thicken, text, workdir):
@@ -121,6 +130,7 @@ def main():
     p.add_argument("--from", dest="start", help="starting configuration (extended XYZ)")
     p.add_argument("--baseline", action="store_true", help="also the Euler baseline")
     p.add_argument("--integrator", nargs="*", default=[], help="extra [integrator] KEY=VALUE")
+    p.add_argument("--friction", nargs="*", default=[], help="extra [terms.friction] KEY=VALUE")
     p.add_argument("--repeat", type=int, default=1)
     p.add_argument("--keep", help="keep the runs in this directory")
     p.add_argument("--warmup", type=float, default=0.0,
@@ -130,11 +140,12 @@ def main():
     if not os.path.exists(a.thicken):
         sys.exit(f"paper_scene: no {a.thicken} (build first: scripts/build.sh)")
     extra = dict(kv.split("=", 1) for kv in a.integrator)
+    friction = dict(kv.split("=", 1) for kv in a.friction)
     variants = [("cvode", extra)]
     if a.baseline:
         variants.append(("euler", {"method": '"euler"', "disp_max": "1e-3"}))
     print("N     xi    sigma  method  CPU s/strain  wall s/strain  rhs/strain  steps/strain  "
-          "eta_r   f      start   RSS MB  split (% of wall)")
+          "switches/strain  eta_r   f      start   RSS MB  split (% of wall)")
     for n in a.n:
         for xi in a.xi:
             start = a.start or (None if a.warmup_all else stored_configuration(n, xi))
@@ -149,7 +160,8 @@ def main():
                     for _ in range(a.repeat):
                         work = tempfile.mkdtemp(prefix="thicken_bench_", dir=a.keep)
                         last = run_case(a.thicken,
-                                        scene_text(n, xi, stress, a.strain, start, keys), work)
+                                        scene_text(n, xi, stress, a.strain, start, keys, friction),
+                                        work)
                         cpus.append(last["cpu_seconds"])
                         walls.append(last["wall_seconds"])
                         if not a.keep:
@@ -164,6 +176,7 @@ def main():
                           f"{statistics.median(cpus) / strain:12.1f}  {wall / strain:13.1f}  "
                           f"{last['solver']['rhs_evals'] / strain:10.0f}  "
                           f"{last['solver']['steps'] / strain:12.0f}  "
+                          f"{switches(last) / strain:15.0f}  "
                           f"{last['eta_r']['mean']:6.2f}  "
                           f"{f if f is not None else float('nan'):5.3f}  "
                           f"{'stored' if start else 'fresh':6s}  {last['peak_rss_mb']:6.1f}  "
