@@ -55,6 +55,14 @@ def scene_text(scene, final, strain, integrator):
     return text
 
 
+def write_table(path, fields, rows):
+    """The rows (dicts) as CSV at path, which must not exist."""
+    with open(path, "x", newline="") as f:
+        out = csv.DictWriter(f, fieldnames=fields, lineterminator="\n")
+        out.writeheader()
+        out.writerows(rows)
+
+
 def run(thicken, text, workdir):
     """(CPU s of the child, its summary) of one scene (bench/campaign_estimate.py runs it)."""
     cpu, out = cpu_run(thicken, text, workdir)
@@ -107,10 +115,7 @@ def main():
             sys.stdout.flush()
             rows.append(row)
     if args.csv:
-        with open(args.csv, "x", newline="") as f:
-            out = csv.DictWriter(f, fieldnames=fields, lineterminator="\n")
-            out.writeheader()
-            out.writerows(rows)
+        write_table(args.csv, fields, rows)
 
 
 if __name__ == "__main__":

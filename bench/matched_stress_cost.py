@@ -25,7 +25,8 @@ ROOT = os.path.dirname(HERE)
 CAMPAIGN = os.path.join(ROOT, "results", "guy2020")
 FIXED_STRAIN = 1e-4
 sys.path.insert(0, HERE)
-from default_against_euler import run, scene_text  # noqa: E402
+from default_against_euler import run, scene_text, write_table  # noqa: E402
+from paper_scene import switches  # noqa: E402
 
 SIZE_RATIO = 0.25  # the campaign's alpha = d_small / d_large
 LARGE_RADIUS = 1 / SIZE_RATIO  # in units of the small radius
@@ -85,26 +86,20 @@ def main():
                                                   factor), work + "_fixed")
                     k_n = float(re.search(r"^normal_stiffness = (.*)$", text, flags=re.M).group(1))
                     strain = args.strain
-                    switches = sum(summary["events"][k] for k in ("friction_on", "friction_off",
-                                                                   "stick_to_slide",
-                                                                   "slide_to_stick"))
                     row = {"scaled_stress": f"{scaled:g}", "xi": f"{xi:g}", "stress": f"{stress:g}",
                            "radius": f"{radius:g}", "normal_stiffness": f"{k_n:g}",
                            "stiffness_k_n_a": f"{k_n * radius:g}", "repeat": rep,
                            "cpu_per_strain": f"{(cpu - fixed) / (strain - FIXED_STRAIN):.4g}",
                            "steps_per_strain": f"{summary['solver']['steps'] / strain:.4g}",
                            "rhs_per_strain": f"{summary['solver']['rhs_evals'] / strain:.4g}",
-                           "switches_per_strain": f"{switches / strain:.4g}",
+                           "switches_per_strain": f"{switches(summary) / strain:.4g}",
                            "eta_r": f"{summary['eta_r']['mean']:.4g}",
                            "f": f"{summary['f']['mean']:.3g}"}
                     writer.writerow(row)
                     sys.stdout.flush()
                     rows.append(row)
     if args.csv:
-        with open(args.csv, "x", newline="") as f:
-            out = csv.DictWriter(f, fieldnames=fields, lineterminator="\n")
-            out.writeheader()
-            out.writerows(rows)
+        write_table(args.csv, fields, rows)
 
 
 if __name__ == "__main__":
