@@ -55,12 +55,27 @@ def scene_text(scene, final, strain, integrator):
     return text
 
 
-def write_table(path, fields, rows):
-    """The rows (dicts) as CSV at path, which must not exist."""
-    with open(path, "x", newline="") as f:
-        out = csv.DictWriter(f, fieldnames=fields, lineterminator="\n")
-        out.writeheader()
-        out.writerows(rows)
+class Table:
+    """Rows (dicts) printed as CSV as they come, and kept to be written to a file at the end."""
+
+    def __init__(self, fields):
+        self.fields, self.rows = fields, []
+        self.out = csv.DictWriter(sys.stdout, fieldnames=fields, lineterminator="\n")
+        self.out.writeheader()
+
+    def add(self, row):
+        self.out.writerow(row)
+        sys.stdout.flush()
+        self.rows.append(row)
+
+    def save(self, path):
+        """Writes the rows to path (which must not exist), if one is given."""
+        if not path:
+            return
+        with open(path, "x", newline="") as f:
+            out = csv.DictWriter(f, fieldnames=self.fields, lineterminator="\n")
+            out.writeheader()
+            out.writerows(self.rows)
 
 
 def run(thicken, text, workdir):
@@ -87,9 +102,7 @@ def main():
         fields += [f"{side}_cpu_per_strain", f"{side}_steps", f"{side}_eta_r", f"{side}_eta_r_sem",
                    f"{side}_f", f"{side}_f_sem"]
     fields += ["cpu_ratio", "eta_r_difference_in_sem", "f_difference_in_sem"]
-    rows = []
-    writer = csv.DictWriter(sys.stdout, fieldnames=fields, lineterminator="\n")
-    writer.writeheader()
+    table = Table(fields)
     with tempfile.TemporaryDirectory(prefix="default_against_euler.") as tmp:
         for k, (xi, stress, scene, final) in enumerate(grid(args.xi)):
             row = {"xi": xi, "stress": stress}
@@ -111,11 +124,8 @@ def main():
                        float(row[f"euler_{key}_sem"]) ** 2) ** 0.5
                 diff = float(row[f"default_{key}"]) - float(row[f"euler_{key}"])
                 row[f"{key}_difference_in_sem"] = f"{diff / sem:.2g}" if sem > 0 else "nan"
-            writer.writerow(row)
-            sys.stdout.flush()
-            rows.append(row)
-    if args.csv:
-        write_table(args.csv, fields, rows)
+            table.add(row)
+    table.save(args.csv)
 
 
 if __name__ == "__main__":

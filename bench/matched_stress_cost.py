@@ -14,7 +14,6 @@ is the same for all pairs, so at a matched scaled stress the one remaining dimen
 k_n a / F*. A run's fixed cost (a run of strain 1e-4 from the same state) is taken off.
 """
 import argparse
-import csv
 import os
 import re
 import sys
@@ -25,7 +24,7 @@ ROOT = os.path.dirname(HERE)
 CAMPAIGN = os.path.join(ROOT, "results", "guy2020")
 FIXED_STRAIN = 1e-4
 sys.path.insert(0, HERE)
-from default_against_euler import run, scene_text, write_table  # noqa: E402
+from default_against_euler import Table, run, scene_text  # noqa: E402
 from paper_scene import switches  # noqa: E402
 
 SIZE_RATIO = 0.25  # the campaign's alpha = d_small / d_large
@@ -65,9 +64,7 @@ def main():
     fields = ["scaled_stress", "xi", "stress", "radius", "normal_stiffness", "stiffness_k_n_a",
               "repeat", "cpu_per_strain", "steps_per_strain", "rhs_per_strain", "switches_per_strain",
               "eta_r", "f"]
-    writer = csv.DictWriter(sys.stdout, fieldnames=fields, lineterminator="\n")
-    writer.writeheader()
-    rows = []
+    table = Table(fields)
     with tempfile.TemporaryDirectory(prefix="matched_stress_cost.") as tmp:
         for scaled in args.scaled_stress:
             # xi = 0 at the paper's k_n, then at k_n / 4 (the small spheres' k_n a); xi = 1 at
@@ -95,11 +92,8 @@ def main():
                            "switches_per_strain": f"{switches(summary) / strain:.4g}",
                            "eta_r": f"{summary['eta_r']['mean']:.4g}",
                            "f": f"{summary['f']['mean']:.3g}"}
-                    writer.writerow(row)
-                    sys.stdout.flush()
-                    rows.append(row)
-    if args.csv:
-        write_table(args.csv, fields, rows)
+                    table.add(row)
+    table.save(args.csv)
 
 
 if __name__ == "__main__":
