@@ -9,16 +9,16 @@ unit strain and the time split of summary.json. A figure printer, not a test.
         [--warmup STRAIN]
 
 Each case starts from the stored warmed-up configuration bench/configs/paper_n<N>_xi<xi>.xyz when
-there is one (the paper's scene sheared at sigma/sigma0 = 1 to strain 1 (N = 500) or 0.4
-(N = 2000), springs relaxed), else from a generated one (then the figures include the start-up
+there is one (the paper's scene sheared at sigma/sigma0 = 1 to strain 1 (N = 500) or 0.4 (N =
+2000), springs relaxed), else from a generated one (then the figures include the start-up
 transient); --from overrides both, and its particles then fix N and xi. --baseline also runs the
 fixed-step Euler baseline at LF-DEM's disp_max = 1e-3 on every case. --integrator sets extra
 [integrator] keys (rtol=1e-3), --friction extra [terms.friction] keys of the measured runs, not of
-the warm-ups (coulomb_bound='"mu_fn"': the scaling study compares the bounds from one start). CPU seconds are the child's user + system time; several repeats
-give the median. --warmup shears a generated configuration by STRAIN at sigma/sigma0 = 1 first
-(where no configuration is stored, or always with --warmup-all) and starts from its end: the
-scaling study over N uses it, all sizes from the same kind of start. Peak resident memory comes
-from /usr/bin/time.
+the warm-ups (coulomb_bound='"mu_fn"': the scaling study compares the bounds from one start). CPU
+seconds are the child's user + system time; several repeats give the median. --warmup shears a
+generated configuration by STRAIN at sigma/sigma0 = 1 first (where no configuration is stored, or
+always with --warmup-all) and starts from its end: the scaling study over N uses it, all sizes from
+the same kind of start. Peak resident memory comes from /usr/bin/time.
 """
 import argparse
 import json
@@ -149,11 +149,13 @@ def main():
     for n in a.n:
         for xi in a.xi:
             start = a.start or (None if a.warmup_all else stored_configuration(n, xi))
+            kind = "given" if a.start else "stored" if start else "fresh"
             shown_n, shown_xi = n, xi
             if a.start:  # its particles fix N and xi
                 shown_n, shown_xi = file_composition(a.start)
             if start is None and a.warmup > 0:
                 start = warmed_configuration(a.thicken, n, xi, a.warmup, a.keep)
+                kind = "warmed"
             for stress in a.stress:
                 for name, keys in variants:
                     cpus, walls, last = [], [], None
@@ -179,7 +181,7 @@ def main():
                           f"{switches(last) / strain:15.0f}  "
                           f"{last['eta_r']['mean']:6.2f}  "
                           f"{f if f is not None else float('nan'):5.3f}  "
-                          f"{'stored' if start else 'fresh':6s}  {last['peak_rss_mb']:6.1f}  "
+                          f"{kind:6s}  {last['peak_rss_mb']:6.1f}  "
                           f"{parts}", flush=True)
 
 
