@@ -21,7 +21,7 @@
    a), stress_rms (RMS difference of the eta_r history over the horizon, relative to the
    reference's mean; under stress control sigma_xz is fixed and the rate carries the error), and over the window |eta_r - eta_r_ref| and |f - f_ref| with their standard
    errors.
-4. DIR/accuracy.csv (one row per setting: wall seconds (median of --repeat), right-hand sides,
+4. DIR/accuracy.csv (never overwritten: an --out that holds one is refused; one row per setting: wall seconds (median of --repeat), right-hand sides,
    linear solves, steps, restarts, events, the errors) and DIR/work_precision.png/.svg (error
    against wall time and against right-hand sides, log-log).
 
@@ -171,6 +171,9 @@ def main():
     a = p.parse_args()
     with open(a.scene) as f:
         base = f.read()
+    if os.path.exists(os.path.join(a.out, "accuracy.csv")):
+        sys.exit(f"accuracy_study: --out {a.out} already holds a study (accuracy.csv); it is never "
+                 "overwritten: pick a new directory")
     os.makedirs(a.out, exist_ok=True)
     start = os.path.abspath(os.path.join(a.out, "start.xyz"))
     if a.start:
