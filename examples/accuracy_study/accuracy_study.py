@@ -21,9 +21,10 @@
    a), stress_rms (RMS difference of the eta_r history over the horizon, relative to the
    reference's mean; under stress control sigma_xz is fixed and the rate carries the error), and over the window |eta_r - eta_r_ref| and |f - f_ref| with their standard
    errors.
-4. DIR/accuracy.csv (never overwritten: an --out that holds one is refused; one row per setting: wall seconds (median of --repeat), right-hand sides,
-   linear solves, steps, restarts, events, the errors) and DIR/work_precision.png/.svg (error
-   against wall time and against right-hand sides, log-log).
+4. DIR/accuracy.csv (never overwritten: an --out that holds one is refused; one row per setting:
+   wall seconds (median of --repeat), right-hand sides, linear solves, steps, restarts, events, the
+   errors) and DIR/work_precision.png/.svg (error against wall time and against right-hand sides,
+   log-log).
 
 Pick the horizon short enough that converged settings agree with the reference (the trajectories
 of a sheared suspension are chaotic); the table shows it: position_rms must fall with the
