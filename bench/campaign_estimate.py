@@ -1,12 +1,14 @@
 #!/usr/bin/python3
 """Estimate what the paper's full campaign (examples/guy2020/full.toml) costs on this machine by
-running a sample of it: every composition of the campaign at a few stresses, N = 2000, a short
-strain each, two runs at a time as `thicken sweep --jobs 2` runs them. Prints CPU seconds per unit
-strain on the grid and the campaign's total, the 15 stresses interpolated log-log between the
-sampled ones. A figure printer, not a test (docs/performance.md, "Campaigns").
+running a sample of it: every composition of the campaign at each of its stresses, N = 2000, a
+short strain each, two runs at a time as `thicken sweep --jobs 2` runs them. Prints CPU seconds per
+unit strain on the grid and the campaign's total, each composition's runs at that composition's
+strain (the [run] strain of its scene). --stress samples every composition at the given stresses
+instead, and its campaign stresses are then interpolated log-log between them. A figure printer,
+not a test (docs/performance.md, "Campaigns").
 
     /usr/bin/python3 bench/campaign_estimate.py [--thicken build/thicken] [--n 2000]
-        [--stress 0.01 0.1 1 10 100 300] [--strain 0.02] [--warmup 0.3] [--jobs 2] [--keep DIR]
+        [--stress S ...] [--strain 0.02] [--warmup 0.3] [--jobs 2] [--keep DIR]
 
 Each composition starts from bench/configs/paper_n<N>_xi<xi>.xyz where there is one, else from a
 generated configuration sheared by --warmup at sigma/sigma0 = 1 (run once per composition). A
@@ -69,12 +71,29 @@ def interpolated(stresses, costs, stress):
     return costs[-1]
 
 
+def compositions_of(campaign_file):
+    """[(xi, campaign stresses, run strain)] of the campaign's [[vary]] blocks, named xi<X>."""
+    with open(campaign_file, "rb") as f:
+        campaign = tomllib.load(f)
+    out = []
+    for block in campaign["vary"]:
+        m = re.fullmatch(r"xi([0-9.]+)", block.get("name", ""))
+        if not m:
+            sys.exit(f"campaign_estimate: {campaign_file}: a [[vary]] block named "
+                     f"{block.get('name')!r}, where xi<X> (the composition) is expected")
+        with open(os.path.join(os.path.dirname(campaign_file), block["base"]), "rb") as f:
+            strain = tomllib.load(f)["run"]["strain"]
+        out.append((float(m.group(1)), sorted(block["shear_stress"]), strain))
+    return out
+
+
 def main():
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
     p.add_argument("--thicken", default=os.path.join(ROOT, "build", "thicken"))
     p.add_argument("--n", type=int, default=2000)
     p.add_argument("--xi", type=float, nargs="+", help="compositions (default: the campaign's)")
-    p.add_argument("--stress", type=float, nargs="+", default=[0.01, 0.1, 1, 10, 100, 300])
+    p.add_argument("--stress", type=float, nargs="+",
+                   help="sampled stresses (default: each composition's own)")
     p.add_argument("--strain", type=float, default=0.02)
     p.add_argument("--warmup", type=float, default=0.3)
     p.add_argument("--jobs", type=int, default=2)
@@ -82,13 +101,14 @@ def main():
     a = p.parse_args()
     if not os.path.exists(a.thicken):
         sys.exit(f"campaign_estimate: no {a.thicken} (build first: scripts/build.sh)")
-    with open(os.path.join(ROOT, "examples", "guy2020", "full.toml"), "rb") as f:
-        campaign = tomllib.load(f)
-    with open(os.path.join(ROOT, "examples", "guy2020", "scene.toml"), "rb") as f:
-        run_strain = tomllib.load(f)["run"]["strain"]
-    compositions = a.xi or campaign["vary"]["xi"]
-    campaign_stresses = campaign["vary"]["shear_stress"]
-    stresses = sorted(a.stress)
+    plan = {xi: (stresses, strain) for xi, stresses, strain in
+            compositions_of(os.path.join(ROOT, "examples", "guy2020", "full.toml"))}
+    compositions = a.xi or list(plan)
+    missing = [xi for xi in compositions if xi not in plan]
+    if missing:
+        sys.exit(f"campaign_estimate: --xi {missing[0]:g} is not a composition of the campaign "
+                 f"({', '.join(f'{xi:g}' for xi in plan)})")
+    sampled = {xi: sorted(a.stress) if a.stress else plan[xi][0] for xi in compositions}
     root = tempfile.mkdtemp(prefix="thicken_campaign_", dir=a.keep)
     pool = ThreadPoolExecutor(max_workers=a.jobs)
 
@@ -104,22 +124,22 @@ def main():
     fixed = dict(zip(compositions, pool.map(
         lambda xi: cpu_run(a.thicken, scene(a.n, xi, 1.0, FIXED_STRAIN, starts[xi]),
                            os.path.join(root, f"fixed_xi{xi:g}"))[0], compositions)))
-    cases = [(xi, s) for s in stresses for xi in compositions]
+    cases = [(xi, s) for xi in compositions for s in sampled[xi]]
     seconds = dict(zip(cases, pool.map(
         lambda c: cpu_run(a.thicken, scene(a.n, c[0], c[1], a.strain, starts[c[0]]),
                           os.path.join(root, f"xi{c[0]:g}_stress{c[1]:g}"))[0], cases)))
     print(f"CPU s per unit strain, N = {a.n}, strain {a.strain:g} from each start; fixed cost per "
-          f"run in s; campaign CPU hours ({len(campaign_stresses)} stresses x strain "
-          f"{run_strain:g})")
-    print("xi     fixed " + " ".join(f"{s:>7g}" for s in stresses) + "   hours")
+          f"run in s; campaign CPU hours (each composition's stresses at its strain)")
     total = 0.0
     for xi in compositions:
-        costs = [max(seconds[(xi, s)] - fixed[xi], 1e-3) / a.strain for s in stresses]
-        hours = sum(fixed[xi] + run_strain * interpolated(stresses, costs, s)
-                    for s in campaign_stresses) / 3600
+        stresses, run_strain = plan[xi]
+        costs = [max(seconds[(xi, s)] - fixed[xi], 1e-3) / a.strain for s in sampled[xi]]
+        hours = sum(fixed[xi] + run_strain * interpolated(sampled[xi], costs, s)
+                    for s in stresses) / 3600
         total += hours
-        print(f"{xi:<5g} {fixed[xi]:6.2f} " + " ".join(f"{c:7.0f}" for c in costs) +
-              f"   {hours:5.2f}")
+        print(f"xi = {xi:g}, {len(stresses)} stresses x strain {run_strain:g}, fixed "
+              f"{fixed[xi]:.2f} s: {hours:.2f} CPU hours")
+        print("  " + "  ".join(f"{s:g}: {c:.0f}" for s, c in zip(sampled[xi], costs)))
     print(f"total {total:.1f} CPU hours: {total / a.jobs:.1f} hours on {a.jobs} cores")
     if not a.keep:
         shutil.rmtree(root)
