@@ -61,10 +61,10 @@ struct IntegratorSettings {
   // default 0.1): 0.3 saves 17 % of the right-hand sides at no loss of accuracy.
   static constexpr double nonlinear_convergence = 0.3;
   // GMRES's tolerance as a fraction of Newton's (CVodeSetEpsLin; CVODE's own default 0.05), in
-  // (0, 1]. 0.5 takes 1.2-1.3x less CPU on the paper's xi = 0.2 scene at the same errors, but
-  // at low stress in one-species suspensions it makes contacts near F* chatter (5x the friction
-  // switches, 2.5x the CPU), already at 0.1: the default stays CVODE's (docs/performance.md).
-  double linear_convergence = 0.05;
+  // (0, 1]. 0.5 takes 0.58-0.86x the right-hand sides of 0.05 at rtol 1e-3 on docs/accuracy.md's
+  // five scenes, at 0.91x the position error and 0.69x the eta_r-history error (geometric
+  // means), and 0.68-0.92x the CPU on the paper's scene (docs/performance.md).
+  double linear_convergence = 0.5;
 };
 
 }  // namespace thicken

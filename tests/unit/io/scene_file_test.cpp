@@ -207,13 +207,13 @@ TEST(SceneFile, FloatKeysAcceptIntegers) {
 }
 
 TEST(SceneFile, TheKrylovConvergenceFactorIsReadAndRangeChecked) {
-  const std::string base = modified("max_step = 0.1", "max_step = 0.1\nlinear_convergence = 0.5");
+  const std::string base = modified("max_step = 0.1", "max_step = 0.1\nlinear_convergence = 0.05");
   const thicken::RunSetup s = parse(base);
-  EXPECT_DOUBLE_EQ(s.integrator.linear_convergence, 0.5);
-  EXPECT_DOUBLE_EQ(parse(minimal_scene).integrator.linear_convergence, 0.05);
-  EXPECT_TRUE(refused(modified("linear_convergence = 0.5", "linear_convergence = 0", base),
+  EXPECT_DOUBLE_EQ(s.integrator.linear_convergence, 0.05);
+  EXPECT_DOUBLE_EQ(parse(minimal_scene).integrator.linear_convergence, 0.5);
+  EXPECT_TRUE(refused(modified("linear_convergence = 0.05", "linear_convergence = 0", base),
                       "integrator.linear_convergence", "0"));
-  EXPECT_TRUE(refused(modified("linear_convergence = 0.5", "linear_convergence = 1.5", base),
+  EXPECT_TRUE(refused(modified("linear_convergence = 0.05", "linear_convergence = 1.5", base),
                       "integrator.linear_convergence", "1.5"));
 }
 
