@@ -201,3 +201,24 @@ TEST(StudyTools, PlotFlowCurvesNamesLognormalCurvesByTheirPolydispersity) {
 }
 
 }  // namespace
+
+TEST(StudyTools, MergeFlowcurvesLetsTheLaterReplacementWinAndKeepsTheRest) {
+  const fs::path d = fresh_dir("merge_flowcurves");
+  std::ofstream(d / "base.csv") << "run,eta_r\na,1\nb,2\nc,3\n";
+  std::ofstream(d / "first.csv") << "run,eta_r,f\nb,20,0.2\n";
+  std::ofstream(d / "second.csv") << "run,eta_r,f\nc,30,0.3\nb,200,0.4\nd,4,0.5\n";
+  const std::string command = tool("merge_flowcurves.py") + (d / "base.csv").string() + " " +
+                              (d / "first.csv").string() + " " + (d / "second.csv").string() + " " +
+                              (d / "merged.csv").string() + " > /dev/null";
+  ASSERT_EQ(std::system(command.c_str()), 0);
+  const auto rows = read_csv(d / "merged.csv");
+  ASSERT_EQ(rows.size(), 5u);
+  EXPECT_EQ(rows[0], (std::vector<std::string>{"run", "eta_r", "f"}));
+  EXPECT_EQ(rows[1], (std::vector<std::string>{"a", "1"}));  // f left empty
+  EXPECT_EQ(rows[2], (std::vector<std::string>{"b", "200", "0.4"}));
+  EXPECT_EQ(rows[3], (std::vector<std::string>{"c", "30", "0.3"}));
+  EXPECT_EQ(rows[4], (std::vector<std::string>{"d", "4", "0.5"}));
+  // An existing OUT is never overwritten.
+  EXPECT_NE(std::system((command + " 2>&1").c_str()), 0);
+  EXPECT_EQ(read_csv(d / "merged.csv").size(), 5u);
+}
