@@ -200,8 +200,6 @@ TEST(StudyTools, PlotFlowCurvesNamesLognormalCurvesByTheirPolydispersity) {
   EXPECT_EQ(text.find("xi = 0.31"), std::string::npos);
 }
 
-}  // namespace
-
 TEST(StudyTools, MergeFlowcurvesLetsTheLaterReplacementWinAndKeepsTheRest) {
   const fs::path d = fresh_dir("merge_flowcurves");
   std::ofstream(d / "base.csv") << "run,eta_r\na,1\nb,2\nc,3\n";
@@ -222,3 +220,5 @@ TEST(StudyTools, MergeFlowcurvesLetsTheLaterReplacementWinAndKeepsTheRest) {
   EXPECT_NE(std::system((command + " 2>&1").c_str()), 0);
   EXPECT_EQ(read_csv(d / "merged.csv").size(), 5u);
 }
+
+}  // namespace
