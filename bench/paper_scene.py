@@ -61,6 +61,8 @@ def scene_text(n, xi, stress, strain, start, integrator=None, friction=None):
             line = f"shear_stress = {stress}"
         elif section == "[run]" and key == "strain":
             line = f"strain = {strain}"
+        elif section == "[run]" and key == "output_interval":
+            line = f"output_interval = {min(0.01, strain):g}"  # the scene's 0.01, or the strain
         elif section == "[run]" and key == "average_from":
             line = "average_from = 0.0"
         elif section == "[run]" and key == "average_to":
@@ -137,6 +139,8 @@ def main():
                    help="warm up generated configurations by this strain (no stored one)")
     p.add_argument("--warmup-all", action="store_true", help="--warmup even where one is stored")
     a = p.parse_args()
+    if a.keep:
+        os.makedirs(a.keep, exist_ok=True)  # the runs go in new subdirectories of it
     if not os.path.exists(a.thicken):
         sys.exit(f"paper_scene: no {a.thicken} (build first: scripts/build.sh)")
     extra = dict(kv.split("=", 1) for kv in a.integrator)
