@@ -81,7 +81,7 @@ void ForceBalance::solve_matrix(const Contributions& c, double contact_virial_xz
   forcing_strain_.setZero(n6);
   load_forcing(c, forcing_contact_);
   for (const auto& h : c.hydrodynamics) {
-    resistance_.add_pair(h.i, h.j, h.resistance);
+    resistance_.add_pair(h);
     forcing_strain_.segment<6>(6 * h.i) += h.unit_strain.on_i;
     forcing_strain_.segment<6>(6 * h.j) += h.unit_strain.on_j;
   }

@@ -41,7 +41,7 @@ inline ResistanceMatrix assemble(const Configuration& c, double strain) {
   StokesDrag().add_diagonal_resistance(c.particles.radius, t, r);
   ResistanceMatrix m;
   m.reset(t, r);
-  for (const auto& h : out.hydrodynamics) m.add_pair(h.i, h.j, h.resistance);
+  for (const auto& h : out.hydrodynamics) m.add_pair(h);
   return m;
 }
 

@@ -11,6 +11,7 @@
 #include <Eigen/SparseCore>
 
 #include "thicken/terms/lubrication_functions.hpp"
+#include "thicken/terms/pair_hydrodynamics.hpp"
 
 namespace thicken {
 
@@ -25,6 +26,10 @@ class ResistanceMatrix {
   // Starts a new matrix with drag only: translational[i] on F-U, rotational[i] on T-Omega.
   void reset(std::span<const double> translational, std::span<const double> rotational);
   void add_pair(std::uint32_t i, std::uint32_t j, const PairResistance& r);
+  // A resistance term's pair: its blocks from its resistance functions (pair_resistance).
+  void add_pair(const PairHydrodynamics& pair) {
+    add_pair(pair.i, pair.j, pair_resistance(pair.coefficients, pair.normal));
+  }
 
   std::size_t particles() const { return diagonal_.size(); }
   std::size_t dimension() const { return 6 * diagonal_.size(); }
