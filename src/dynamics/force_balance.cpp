@@ -80,10 +80,12 @@ void ForceBalance::solve_matrix(const Contributions& c, double contact_virial_xz
   resistance_.reset(drag_translational_, drag_rotational_);
   forcing_strain_.setZero(n6);
   load_forcing(c, forcing_contact_);
+  const Mat3 unit_shear = unit_shear_strain();
   for (const auto& h : c.hydrodynamics) {
     resistance_.add_pair(h);
-    forcing_strain_.segment<6>(6 * h.i) += h.unit_strain.on_i;
-    forcing_strain_.segment<6>(6 * h.j) += h.unit_strain.on_j;
+    const StrainCoupling unit_strain = strain_coupling(h.coefficients, h.normal, unit_shear);
+    forcing_strain_.segment<6>(6 * h.i) += unit_strain.on_i;  // R_FE : E_hat, unit simple shear
+    forcing_strain_.segment<6>(6 * h.j) += unit_strain.on_j;
   }
   timer.emplace(time.factorize);
   solver_->factorize(resistance_);

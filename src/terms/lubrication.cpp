@@ -17,7 +17,6 @@ void Lubrication::pair_hydrodynamics(const PairGeometry& pair, PairHydrodynamics
   out.normal = pair.normal;
   out.coefficients = lubrication_coefficients(pair.radius_i, pair.radius_j, pair.reduced_gap(),
                                               params_.delta, contact_coefficient_);
-  out.unit_strain = strain_coupling(out.coefficients, pair.normal, unit_shear_strain());
   out.unit_strain_stresslet_xz =
       strain_stresslet(out.coefficients, pair.normal, unit_shear_strain())(kFlow, kGradient);
 }

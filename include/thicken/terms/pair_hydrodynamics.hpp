@@ -1,8 +1,8 @@
 #pragma once
 // What a resistance term (lubrication) says about one pair: its scalar resistance functions and
-// normal, from which its blocks of R_FU follow (pair_resistance, made where they are assembled:
-// stored, the three 6x6 blocks would triple the bytes each pair writes and reads back), its
-// R_FE : E forcing per unit shear rate, and its stresslet's strain part.
+// normal, and its stresslet's strain part. Its blocks of R_FU (pair_resistance) and its R_FE : E
+// forcing (strain_coupling) follow from them and are made where they are assembled: stored,
+// they would triple the bytes each pair writes and reads back (docs/performance.md).
 #include <cstdint>
 
 #include "thicken/terms/lubrication_functions.hpp"
@@ -14,7 +14,6 @@ struct PairHydrodynamics {
   std::uint32_t j = 0;
   Vec3 normal = Vec3::Zero();  // from i to j
   LubricationCoefficients coefficients;
-  StrainCoupling unit_strain;             // R_FE : E_hat for unit simple shear (E_xz = E_zx = 1/2)
   double unit_strain_stresslet_xz = 0.0;  // (R_SE : E_hat)_xz, the same shear's stresslet
 };
 
