@@ -222,31 +222,42 @@ bool NeighbourList::needs_rebuild(std::span<const Vec3> positions, double strain
   if (builds_ == 0 || positions.size() != built_positions_.size()) return true;
   // A pair unlisted at the build (distance >= cutoff) can come within cutoff - skin only if the
   // shear brought it closer by |dgamma| |dz| <= |dgamma| * cutoff or the particles moved
-  // nonaffinely by 2 max |n_i|. Nonaffine displacement relative to U_inf = gamma_dot (z - L/2) e_x
-  // (lees_edwards_box.hpp), on the unwrapped positions, for which every image moves affinely.
+  // nonaffinely by 2 max |n_i|.
   const double dstrain = strain - built_strain_;
   const double budget = skin_fraction * settings_.skin - std::abs(dstrain) * largest_cutoff_;
   if (budget <= 0.0) return true;
   const double limit2 = 0.25 * budget * budget;  // 2 |n_i| >= budget
-  for (std::size_t i = 0; i < positions.size(); ++i) {
-    const Vec3& built = built_positions_[i];
-    Vec3 d = positions[i] - built;
-    d.x() -= dstrain * (built.z() - 0.5 * box_edge_);
-    if (d.squaredNorm() >= limit2) return true;
-  }
-  return false;
+  return largest_nonaffine_squared(positions, dstrain, limit2) >= limit2;
 }
 
 double NeighbourList::largest_pair_drift(std::span<const Vec3> positions, double strain) const {
   const double dstrain = strain - built_strain_;
-  double largest2 = 0.0;
-  for (std::size_t i = 0; i < positions.size(); ++i) {
-    const Vec3& built = built_positions_[i];
-    Vec3 d = positions[i] - built;
-    d.x() -= dstrain * (built.z() - 0.5 * box_edge_);
-    largest2 = std::max(largest2, d.squaredNorm());
-  }
+  const double largest2 =
+      largest_nonaffine_squared(positions, dstrain, std::numeric_limits<double>::infinity());
   return 2.0 * std::sqrt(largest2) + std::abs(dstrain) * largest_cutoff_;
+}
+
+// Nonaffine displacement since the build relative to U_inf = gamma_dot (z - L/2) e_x
+// (lees_edwards_box.hpp), on the unwrapped positions, for which every image moves affinely. The
+// maximum is taken over blocks of particles and tested between them: a loop that can leave at
+// every particle does not vectorise, and took 8x as long.
+double NeighbourList::largest_nonaffine_squared(std::span<const Vec3> positions, double dstrain,
+                                                double stop_at) const {
+  constexpr std::size_t kBlock = 256;
+  const double centre = 0.5 * box_edge_;
+  double largest2 = 0.0;
+  for (std::size_t start = 0; start < positions.size(); start += kBlock) {
+    const std::size_t end = std::min(positions.size(), start + kBlock);
+    for (std::size_t i = start; i < end; ++i) {
+      const Vec3& built = built_positions_[i];
+      const double dx = positions[i].x() - built.x() - dstrain * (built.z() - centre);
+      const double dy = positions[i].y() - built.y();
+      const double dz = positions[i].z() - built.z();
+      largest2 = std::max(largest2, dx * dx + dy * dy + dz * dz);
+    }
+    if (largest2 >= stop_at) break;
+  }
+  return largest2;
 }
 
 std::vector<NeighbourPair> brute_force_pairs(std::span<const Vec3> positions,

@@ -79,6 +79,10 @@ class NeighbourList {
   const NeighbourSettings& settings() const { return settings_; }
 
  private:
+  // max_i |nonaffine displacement of i since the build|^2, or a value >= stop_at once one is.
+  double largest_nonaffine_squared(std::span<const Vec3> positions, double dstrain,
+                                   double stop_at) const;
+
   NeighbourSettings settings_;
   PairRange range_;
   std::vector<NeighbourPair> pairs_;

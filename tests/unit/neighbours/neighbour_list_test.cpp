@@ -218,11 +218,27 @@ TEST_F(NeedsRebuild, TrueBeforeTheFirstBuildFalseRightAfter) {
 TEST_F(NeedsRebuild, TrueOnceOneParticleMovedMoreThanHalfTheSkin) {
   NeighbourList list(NeighbourSettings{kSkin}, lubrication_range);
   list.build(sample_.position, sample_.radius, box_, kStrain);
-  std::vector<Vec3> r = sample_.position;
-  r[17] += 0.45 * kSkin * Vec3(0.0, 0.6, 0.8);
-  EXPECT_FALSE(list.needs_rebuild(r, kStrain));
-  r[17] = sample_.position[17] + 0.55 * kSkin * Vec3(0.0, 0.6, 0.8);
-  EXPECT_TRUE(list.needs_rebuild(r, kStrain));
+  // Particles first and last in the blocks the check is made over, and one inside.
+  for (const std::size_t k :
+       {std::size_t{0}, std::size_t{17}, std::size_t{255}, std::size_t{256}, std::size_t{399}}) {
+    std::vector<Vec3> r = sample_.position;
+    r[k] += 0.45 * kSkin * Vec3(0.0, 0.6, 0.8);
+    EXPECT_FALSE(list.needs_rebuild(r, kStrain)) << "particle " << k;
+    r[k] = sample_.position[k] + 0.55 * kSkin * Vec3(0.0, 0.6, 0.8);
+    EXPECT_TRUE(list.needs_rebuild(r, kStrain)) << "particle " << k;
+  }
+}
+
+TEST_F(NeedsRebuild, LargestPairDriftIsTwiceTheLargestNonaffineMoveAndTheShear) {
+  NeighbourList list(NeighbourSettings{kSkin}, lubrication_range);
+  list.build(sample_.position, sample_.radius, box_, kStrain);
+  EXPECT_EQ(list.largest_pair_drift(sample_.position, kStrain), 0.0);
+  const double dstrain = 0.01;
+  auto r = sheared(dstrain);
+  r[300] += Vec3(0.03, 0.0, 0.04);  // 0.05 nonaffine, in the second block
+  r[10] += Vec3(0.0, 0.02, 0.0);
+  EXPECT_NEAR(list.largest_pair_drift(r, kStrain + dstrain), 2.0 * 0.05 + dstrain * kLargestCutoff,
+              1e-12);
 }
 
 TEST_F(NeedsRebuild, TrueWhenTheParticleCountChanged) {
