@@ -17,8 +17,7 @@ void Lubrication::pair_hydrodynamics(const PairGeometry& pair, PairHydrodynamics
   out.normal = pair.normal;
   out.coefficients = lubrication_coefficients(pair.radius_i, pair.radius_j, pair.reduced_gap(),
                                               params_.delta, contact_coefficient_);
-  out.unit_strain_stresslet_xz =
-      strain_stresslet(out.coefficients, pair.normal, unit_shear_strain())(kFlow, kGradient);
+  out.unit_strain_stresslet_xz = unit_shear_stresslet_xz(out.coefficients, pair.normal);
 }
 
 Mat3 Lubrication::pair_stresslet(const PairHydrodynamics& pair, const Vec6& velocity_i,

@@ -213,16 +213,18 @@ Mat3 pair_stresslet(const LubricationCoefficients& c, const Vec3& n, const Vec6&
   return s;
 }
 
-Mat3 strain_stresslet(const LubricationCoefficients& c, const Vec3& n, const Mat3& E) {
-  const Mat3 nn = n * n.transpose();
-  const Vec3 en = E * n;
-  const double nne = n.dot(en);
+double unit_shear_stresslet_xz(const LubricationCoefficients& c, const Vec3& n) {
+  // With E = E_hat (E_xz = E_zx = 1/2): E n = (n_z, 0, n_x) / 2, n.E.n = n_x n_z, and the xz
+  // entry of outer_sym(n, E n) is (n_x^2 + n_z^2) / 4. R_SE : E_hat in full is 1.5 (n.E.n) XM nn +
+  // 2 YM (outer_sym(n, E n) - (n.E.n) nn), summed over the four coefficient pairs.
   double xm = 0.0, ym = 0.0;
   for (std::size_t ab : {k11, k12, k21, k22}) {
     xm += c.XM[ab];
     ym += c.YM[ab];
   }
-  return 1.5 * nne * xm * nn + 2.0 * ym * (outer_sym(n, en) - nne * nn);
+  const double nx = n[kFlow], nz = n[kGradient];
+  const double nne = nx * nz;
+  return 1.5 * xm * nne * nne + 2.0 * ym * (0.25 * (nx * nx + nz * nz) - nne * nne);
 }
 
 }  // namespace thicken

@@ -55,8 +55,9 @@ StrainCoupling strain_coupling(const LubricationCoefficients& c, const Vec3& n, 
 // velocity_i/j are the non-affine (U - U_inf, Omega - Omega_inf) of each sphere.
 Mat3 pair_stresslet(const LubricationCoefficients& c, const Vec3& n, const Vec6& velocity_i,
                     const Vec6& velocity_j, const Mat3& E);
-// Its rate-of-strain part alone, R_SE : E (pair_stresslet with both spheres moving affinely),
-// without the velocity terms: stress control needs its xz component at every right-hand side.
-Mat3 strain_stresslet(const LubricationCoefficients& c, const Vec3& n, const Mat3& E);
+// The xz entry of its rate-of-strain part under unit simple shear, (R_SE : E_hat)_xz
+// (pair_stresslet with both spheres moving affinely at E_hat, M1): stress control needs it at
+// every right-hand side, and the closed form spares it a 3x3 product per pair.
+double unit_shear_stresslet_xz(const LubricationCoefficients& c, const Vec3& n);
 
 }  // namespace thicken

@@ -485,17 +485,20 @@ TEST(PairStresslet, StrainPartIsSymmetricAndDissipative) {
   }
 }
 
-// The velocity-free shortcut stress control uses is the full stresslet of affinely moving spheres.
-TEST(PairStresslet, StrainStressletIsTheStressletAtZeroNonAffineVelocity) {
+// The velocity-free shortcut stress control uses is the full stresslet's xz entry of affinely
+// moving spheres under unit shear.
+TEST(PairStresslet, UnitShearStressletIsTheStressletAtZeroNonAffineVelocity) {
   std::mt19937 rng(29);
+  const Mat3 e = unit_shear_strain();
   for (const Radii& a : kRadii) {
     SCOPED_TRACE(describe(a));
-    const auto c = lubrication_coefficients(a.i, a.j, kGap, kDelta);
-    for (int k = 0; k < 5; ++k) {
-      const Vec3 n = random_unit(rng);
-      const Mat3 e = k == 0 ? unit_shear_strain() : random_traceless_symmetric(rng);
-      const Mat3 full = pair_stresslet(c, n, Vec6::Zero(), Vec6::Zero(), e);
-      EXPECT_LE((strain_stresslet(c, n, e) - full).norm(), 1e-13 * full.norm());
+    for (const double gap : {kGap, 0.3}) {
+      const auto c = lubrication_coefficients(a.i, a.j, gap, kDelta);
+      for (int k = 0; k < 8; ++k) {
+        const Vec3 n = random_unit(rng);
+        const Mat3 full = pair_stresslet(c, n, Vec6::Zero(), Vec6::Zero(), e);
+        EXPECT_NEAR(unit_shear_stresslet_xz(c, n), full(kFlow, kGradient), 1e-13 * full.norm());
+      }
     }
   }
 }
