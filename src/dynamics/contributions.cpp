@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numeric>
 
 namespace thicken {
 
@@ -25,11 +26,27 @@ void accumulate_pair_forces(std::span<const InteractionTerm* const> pair_terms,
   const bool screened = reach_squared.size() == pairs.size();
   PairGeometry g;
   const LeesEdwardsBox::Images images = in.box->images(in.strain);
-  for (std::size_t n = 0; n < pairs.size(); ++n) {
+  // The screen keeps a pair's index without a branch: listed pairs pass it at random, and the
+  // mispredicted branch had cost as much as the test.
+  auto& kept = out.within_reach;
+  kept.resize(pairs.size());
+  std::size_t count = 0;
+  if (screened) {
+    for (std::size_t n = 0; n < pairs.size(); ++n) {
+      const NeighbourPair& p = pairs[n];
+      const Vec3 d = images.separation(in.position[p.i], in.position[p.j]);
+      kept[count] = static_cast<std::uint32_t>(n);
+      count += d.squaredNorm() < reach_squared[n];
+    }
+  } else {
+    std::iota(kept.begin(), kept.end(), 0u);
+    count = pairs.size();
+  }
+  for (std::size_t m = 0; m < count; ++m) {
+    const std::size_t n = kept[m];
     const NeighbourPair& p = pairs[n];
     g.separation = images.separation(in.position[p.i], in.position[p.j]);
     const double distance2 = g.separation.squaredNorm();
-    if (screened && !(distance2 < reach_squared[n])) continue;
     g.i = p.i;
     g.j = p.j;
     g.radius_i = in.radius[p.i];
