@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numeric>
 
 namespace thicken {
 
@@ -26,26 +25,23 @@ void accumulate_pair_forces(std::span<const InteractionTerm* const> pair_terms,
   const bool screened = reach_squared.size() == pairs.size();
   PairGeometry g;
   const LeesEdwardsBox::Images images = in.box->images(in.strain);
-  // The screen keeps a pair's index without a branch: listed pairs pass it at random, and the
-  // mispredicted branch had cost as much as the test.
+  // The screen keeps a pair's index and separation without a branch: listed pairs pass it at
+  // random, and the mispredicted branch had cost as much as the test.
   auto& kept = out.within_reach;
+  auto& separation = out.within_reach_separation;
   kept.resize(pairs.size());
+  separation.resize(pairs.size());
   std::size_t count = 0;
-  if (screened) {
-    for (std::size_t n = 0; n < pairs.size(); ++n) {
-      const NeighbourPair& p = pairs[n];
-      const Vec3 d = images.separation(in.position[p.i], in.position[p.j]);
-      kept[count] = static_cast<std::uint32_t>(n);
-      count += d.squaredNorm() < reach_squared[n];
-    }
-  } else {
-    std::iota(kept.begin(), kept.end(), 0u);
-    count = pairs.size();
+  for (std::size_t n = 0; n < pairs.size(); ++n) {
+    const NeighbourPair& p = pairs[n];
+    separation[count] = images.separation(in.position[p.i], in.position[p.j]);
+    kept[count] = static_cast<std::uint32_t>(n);
+    count += !screened || separation[count].squaredNorm() < reach_squared[n];
   }
   for (std::size_t m = 0; m < count; ++m) {
     const std::size_t n = kept[m];
     const NeighbourPair& p = pairs[n];
-    g.separation = images.separation(in.position[p.i], in.position[p.j]);
+    g.separation = separation[m];
     const double distance2 = g.separation.squaredNorm();
     g.i = p.i;
     g.j = p.j;

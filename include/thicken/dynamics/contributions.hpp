@@ -31,8 +31,10 @@ struct Contributions {
   // Per pair term, the virial split by contact type: only when reset asked for it (an
   // observation), empty otherwise.
   std::vector<ByType<Mat3>> virial_by_type;
-  // Scratch of accumulate_pair_forces: the listed pairs within reach (indices into its pairs).
+  // Scratch of accumulate_pair_forces: the listed pairs within reach (indices into its pairs)
+  // and their separations.
   std::vector<std::uint32_t> within_reach;
+  std::vector<Vec3> within_reach_separation;  // parallel to within_reach
 
   void reset(std::size_t particles, std::size_t pair_terms, bool split_virial_by_type = false);
 };
